@@ -1,0 +1,32 @@
+# pbtangle: one job = `trials` picks of one strategy from one material.
+# Override anything on the command line, e.g.
+#   python -m pbtangle strategy=fp material.protrusion_length=8 gripper.aperture=30 trials=10
+defaults:
+  - run_schema
+  - scene: staple_box
+  - robot: sawyer_actobotics
+  - material: staples
+  - strategy: fp
+  - sim: default
+  - experiment: null
+  - _self_
+
+trials: 2          # about 2 minutes on a 2-core machine with the default 60 g staple pile
+seed: 0
+pile_cache: runs/piles
+
+gripper:
+  aperture: 40.0         # mm, w: opening before closing (0 < w <= 71.12)
+  squeeze_force: 13.0    # N, both jaws together; HARDWARE.md EST 10-16 N (HS-422 stall torque)
+  full_stroke_time: 0.35 # s; HARDWARE.md EST 0.3-0.4 s
+
+hydra:
+  run:
+    dir: runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: runs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        exclude_keys: [trials, seed]

@@ -1,0 +1,38 @@
+"""The Hydra app: ``python -m pbtangle [overrides]`` runs one job and writes its results."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from pbtangle.config import ConfigError, register
+from pbtangle.experiment import run_trials, summary
+from pbtangle.sim.assets import resource_dir
+
+log = logging.getLogger("pbtangle")
+register()
+
+
+@hydra.main(config_path=str(resource_dir("conf")), config_name="config", version_base="1.3")
+def app(cfg: DictConfig) -> None:
+    output = Path(HydraConfig.get().runtime.output_dir)
+    experiment = cfg.experiment.name if cfg.get("experiment") else "default"
+    try:
+        frame = run_trials(cfg, output, experiment=experiment)
+    except ConfigError as error:
+        log.error("invalid configuration: %s", error)
+        sys.exit(2)
+    log.info("%s -> %s", summary(frame), output / "trials.csv")
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,208 @@
+"""The trial loop: seeds, worlds, progress, results written the moment they exist.
+
+Each trial runs in a fresh physics world rebuilt from the job's settled pile (see
+:meth:`Pile.rebuild`), is re-packed by a vibration drawn from its own seed, and is
+picked and measured.  Trials are therefore independent of their order: the same
+config and seed give the same rows, an interrupted run resumes where it stopped, and
+every condition of a sweep meets the very same piles (paired trials).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import hashlib
+import json
+import subprocess
+import time
+from collections.abc import Iterator
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+from tqdm import tqdm
+
+import pbtangle
+from pbtangle.config import ConfigError, RunConfig, resolve
+from pbtangle.materials.pile import Pile, PileSnapshot, pour
+from pbtangle.scale import ScaleModel
+from pbtangle.sim.client import PhysicsSettings, physics_client
+from pbtangle.sim.robot import Robot
+from pbtangle.sim.scene import Container, Scene, build_scene, container_for
+from pbtangle.sim.world import World
+from pbtangle.strategies import PickContext
+from pbtangle.trial import TrialRecord, run_pick
+
+TRIALS_FILE = "trials.csv"
+RUN_FILE = "run.json"
+
+
+@dataclass
+class Stage:
+    """One trial's world: the physics, the static scene, the robot and the pile."""
+
+    world: World
+    scene: Scene
+    robot: Robot
+    pile: Pile | None = None
+
+
+def physics_settings(run: RunConfig) -> PhysicsSettings:
+    sim = run.sim
+    return PhysicsSettings(
+        time_step=sim.time_step,
+        solver_iterations=sim.solver_iterations,
+        contact_erp=sim.contact_erp,
+        contact_breaking_threshold=sim.contact_breaking_threshold,
+    )
+
+
+@contextlib.contextmanager
+def stage(run: RunConfig) -> Iterator[Stage]:
+    """A fresh world with the scene and the robot (parked high above it)."""
+    with physics_client(physics_settings(run)) as client:
+        world = World(client, run.sim.time_step)
+        scene = build_scene(client, run.scene)
+        robot = Robot(world, run.robot, run.gripper)
+        centre = scene.container.centre
+        robot.move_above(centre[0], centre[1], centre[2] + 0.25, 0.0, robot.plates.max_aperture)
+        yield Stage(world, scene, robot)
+
+
+def check_fits(material, container: Container) -> None:
+    """Stop before any physics when the pile cannot fit its container."""
+    need, have = material.bulk_volume(), container.volume
+    if need > have:
+        raise ConfigError(
+            f"material.pile_mass: {material.pile_mass} g of {material.name} needs about {need * 1e6:.0f} cm^3 "
+            f"loose, but the container holds {have * 1e6:.0f} cm^3"
+        )
+
+
+def pile_key(run: RunConfig) -> str:
+    """Name of a pile in the cache: everything that shapes it, and nothing else."""
+    shaping = {"material": run.material, "scene": asdict(run.scene), "sim": asdict(run.sim), "seed": run.seed}
+    return hashlib.sha256(json.dumps(shaping, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def settled_pile(run: RunConfig, material, cache: Path | None) -> tuple[PileSnapshot, float]:
+    """The job's poured, settled pile (from the cache when one exists) and the wall time it took."""
+    path = None if cache is None else cache / f"{material.name}-{pile_key(run)}.npz"
+    if path is not None and path.exists():
+        return PileSnapshot.load(path), 0.0
+    start = time.perf_counter()
+    with stage(run) as st:
+        pile = pour(st.world, st.scene.container, material, run.sim, np.random.default_rng([run.seed, 0]))
+        snapshot = pile.snapshot()
+    if path is not None:
+        snapshot.save(path)
+    return snapshot, time.perf_counter() - start
+
+
+def code_version() -> str:
+    """The git commit of the source (with +dirty), or the package version outside a checkout."""
+    root = Path(pbtangle.__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(root), "describe", "--always", "--dirty=+dirty"], capture_output=True, text=True, timeout=5
+        )
+    except (OSError, subprocess.SubprocessError):
+        return pbtangle.__version__
+    return commit.stdout.strip() if commit.returncode == 0 and commit.stdout.strip() else pbtangle.__version__
+
+
+def finished_trials(path: Path) -> set[int]:
+    """Trial numbers already in a results file (an interrupted run resumes after them)."""
+    if not path.exists():
+        return set()
+    return set(pd.read_csv(path, usecols=["trial"])["trial"].astype(int))
+
+
+def append_row(path: Path, row: dict) -> None:
+    """Append one finished trial and flush it to disk at once."""
+    new = not path.exists()
+    with path.open("a", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(row))
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+        handle.flush()
+
+
+def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: bool = True) -> pd.DataFrame:
+    """Run every trial of one job into ``output_dir``; returns the job's rows."""
+    run = resolve(cfg)
+    material = instantiate(run.material)
+    strategy = instantiate(run.strategy)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    results = output_dir / TRIALS_FILE
+    cache = None if run.pile_cache is None else Path(run.pile_cache)
+    started = time.perf_counter()
+
+    check_fits(material, container_for(run.scene))
+    snapshot, pile_wall = settled_pile(run, material, cache)
+    version = code_version()
+    meta = {
+        "config": OmegaConf.to_container(cfg, resolve=True),
+        "seed": run.seed,
+        "code_version": version,
+        "pile_formation_wall_s": pile_wall,
+        "pile_items": int(len(snapshot.masses)),
+    }
+    done = finished_trials(results)
+    todo = [i for i in range(run.trials) if i not in done]
+    for trial in tqdm(todo, desc=f"{strategy.name} {material.name}", unit="pick", disable=not progress):
+        record = one_trial(run, material, strategy, snapshot, trial, experiment)
+        append_row(results, record.as_row() | {"code_version": version})
+    meta["total_wall_s"] = time.perf_counter() - started
+    (output_dir / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str))
+    return pd.read_csv(results)
+
+
+def one_trial(run: RunConfig, material, strategy, snapshot: PileSnapshot, trial: int, experiment: str) -> TrialRecord:
+    """Trial ``trial``: rebuild the pile, re-pack it with this trial's vibration, pick, measure."""
+    rng = np.random.default_rng([run.seed, 1, trial])
+    with stage(run) as st:
+        pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
+        pile.vibrate(run.scene, run.sim, rng)
+        container = st.scene.container
+        context = PickContext(
+            area_centre=(float(container.centre[0]), float(container.centre[1])),
+            area_size=(float(container.inner[0]), float(container.inner[1])),
+            aperture=run.gripper.aperture_m,
+            max_aperture=st.robot.plates.max_aperture,
+            rng=rng,
+        )
+        plan = strategy.plan(None, context)
+        scale = ScaleModel.from_scene(run.scene, np.random.default_rng([run.seed, 2]))
+        return run_pick(
+            run,
+            st.robot,
+            pile,
+            plan,
+            scale,
+            rng,
+            experiment=experiment,
+            trial=trial,
+            seed=run.seed,
+            material=material,
+            strategy_name=strategy.name,
+            discard_empty=material.discard_empty,
+        )
+
+
+def summary(frame: pd.DataFrame) -> str:
+    """The study's headline: picked mass mean +- s.d. over the valid, kept trials."""
+    kept = frame[frame["valid"].astype(bool) & ~frame["discarded"].astype(bool)]
+    if kept.empty:
+        return f"no valid trials out of {len(frame)}"
+    mass = kept["picked_mass_g"]
+    sd = mass.std(ddof=1) if len(mass) > 1 else float("nan")
+    return (
+        f"picked mass {mass.mean():.3f} +- {sd:.3f} g over {len(kept)} valid trials "
+        f"({len(frame) - len(kept)} invalid or discarded of {len(frame)}); "
+        f"worst plate penetration {frame['max_penetration_mm'].max():.3f} mm"
+    )

@@ -1,0 +1,188 @@
+"""Forming piles and keeping them: pour, settle, vibrate, snapshot.
+
+A pile is poured once from seeded random poses in waves (one layer of items at a
+time, dropped from just above the pile so that a thin wire never falls fast enough
+to tunnel through another) and settles until every item is at rest.  Before each
+staple pick the rig runs a vibration motor for 10 s; here the box's shaking is
+applied as the equivalent fictitious force (a time-varying gravity on every item),
+which is exact for a rigidly translating frame and needs no moving static body.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from pbtangle.config import SceneConfig, SimConfig
+from pbtangle.sim.scene import Container
+from pbtangle.sim.world import World
+
+POUR_DROP = 0.012  # m above the pile top that each wave starts from
+POUR_GAP = 0.002  # m between neighbouring items of a wave
+LANDED_SPEED = 0.05  # m/s: a wave has landed when its items are this slow
+CHECK_EVERY = 10  # steps between velocity checks while settling
+
+
+@dataclass
+class SettleResult:
+    settled: bool
+    sim_time: float
+    max_speed: float
+
+
+@dataclass
+class Pile:
+    """The items of one pile, their masses and the world they live in."""
+
+    world: World
+    container: Container
+    bodies: list[int]
+    masses: np.ndarray
+
+    @property
+    def client(self):
+        return self.world.client
+
+    def positions(self) -> np.ndarray:
+        return np.array([self.client.getBasePositionAndOrientation(b)[0] for b in self.bodies])
+
+    def speeds(self, bodies: list[int] | None = None) -> np.ndarray:
+        return np.array([np.linalg.norm(self.client.getBaseVelocity(b)[0]) for b in (bodies or self.bodies)])
+
+    def top_z(self) -> float:
+        """Height of the highest point of any item (m)."""
+        return max(self.client.getAABB(b)[1][2] for b in self.bodies)
+
+    def escaped(self) -> int:
+        """Items that are no longer inside the container."""
+        return int(np.sum(~self.container.contains(self.positions(), margin=0.002)))
+
+    def settle(self, sim: SimConfig, bodies: list[int] | None = None, speed: float | None = None, max_time: float | None = None) -> SettleResult:
+        """Step until every item (of ``bodies``) is slower than ``speed``, or time runs out."""
+        threshold = sim.settle_speed if speed is None else speed
+        limit = self.world.sim_time + (sim.settle_max_time if max_time is None else max_time)
+        start = self.world.sim_time
+        fastest = math.inf
+        while self.world.sim_time < limit:
+            self.world.step(CHECK_EVERY)
+            fastest = float(self.speeds(bodies).max())
+            if not np.isfinite(fastest) or fastest > sim.blowup_speed:
+                return SettleResult(False, self.world.sim_time - start, fastest)
+            if fastest < threshold:
+                return SettleResult(True, self.world.sim_time - start, fastest)
+        return SettleResult(False, self.world.sim_time - start, fastest)
+
+    def vibrate(self, scene: SceneConfig, sim: SimConfig, rng: np.random.Generator) -> SettleResult:
+        """Re-pack the pile as the rig's vibration motor does, then let it settle.
+
+        The box is shaken on a circle in the vertical x-z plane (an eccentric coin
+        motor), acceleration a(t) = A w^2 (cos(wt + phi) e, sin(wt + phi)) for a horizontal
+        direction e; in the box's frame each item feels -a(t) on top of gravity.  The
+        phase phi and the direction e are drawn from ``rng``: each trial's shaking differs,
+        like the rig's motor starting at an arbitrary point of its turn.
+        """
+        omega = 2 * math.pi * scene.vibration_frequency
+        peak = scene.vibration_amplitude * 1e-3 * omega**2
+        steps = self.world.steps_for(scene.vibration_sim_time) if scene.vibration_sim_time > 0 else 0
+        start, phi, heading = self.world.sim_time, rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi)
+
+        def shake() -> None:
+            phase = omega * (self.world.sim_time - start) + phi
+            horizontal = -peak * math.cos(phase)
+            self.client.setGravity(
+                horizontal * math.cos(heading), horizontal * math.sin(heading), sim_gravity - peak * math.sin(phase)
+            )
+
+        sim_gravity = self.client.getPhysicsEngineParameters()["gravityAccelerationZ"]
+        try:
+            self.world.step(steps, before=shake)
+        finally:
+            self.client.setGravity(0.0, 0.0, sim_gravity)
+        return self.settle(sim)
+
+    def snapshot(self) -> PileSnapshot:
+        """The pile's full rigid state, to rebuild it in a fresh world."""
+        poses = [self.client.getBasePositionAndOrientation(b) for b in self.bodies]
+        velocities = [self.client.getBaseVelocity(b) for b in self.bodies]
+        return PileSnapshot(
+            positions=np.array([p for p, _ in poses]),
+            orientations=np.array([q for _, q in poses]),
+            linear=np.array([v for v, _ in velocities]),
+            angular=np.array([w for _, w in velocities]),
+            masses=self.masses.copy(),
+        )
+
+    @classmethod
+    def rebuild(cls, world: World, container: Container, material, snapshot: PileSnapshot) -> Pile:
+        """The snapshot's pile in ``world``: same items, poses and velocities.
+
+        A fresh world rebuilt from a snapshot replays identically every time, which
+        ``restoreState`` in a used world does not (PHYSICS-NOTES.md: stale contacts);
+        this is what makes trials paired, resumable and independent of their order.
+        """
+        bodies = material.create_items(world.client, snapshot.positions, snapshot.orientations)
+        for body, v, w in zip(bodies, snapshot.linear, snapshot.angular):
+            world.client.resetBaseVelocity(body, v.tolist(), w.tolist())
+        return cls(world, container, bodies, snapshot.masses.copy())
+
+
+@dataclass(frozen=True)
+class PileSnapshot:
+    """Poses (xyzw quaternions), velocities and masses of every item of a pile."""
+
+    positions: np.ndarray
+    orientations: np.ndarray
+    linear: np.ndarray
+    angular: np.ndarray
+    masses: np.ndarray
+
+    def save(self, path: Path) -> None:
+        """Write atomically, so a concurrent job never reads half a file."""
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_name(f".{path.name}.{os.getpid()}.npz")
+        np.savez(partial, **{f.name: getattr(self, f.name) for f in fields(self)})
+        os.replace(partial, path)
+
+    @classmethod
+    def load(cls, path: Path) -> PileSnapshot:
+        with np.load(path) as data:
+            return cls(**{f.name: data[f.name] for f in fields(cls)})
+
+
+def random_orientations(rng: np.random.Generator, count: int) -> np.ndarray:
+    """Uniformly random unit quaternions (xyzw)."""
+    q = rng.normal(size=(count, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def wave_grid(container: Container, item_size: float) -> np.ndarray:
+    """xy positions of one layer of items over the container, ``POUR_GAP`` apart."""
+    pitch = item_size + POUR_GAP
+    usable = container.inner[:2] - item_size - 2 * POUR_GAP
+    counts = np.maximum(1, np.floor(usable / pitch).astype(int) + 1)
+    xs = (np.arange(counts[0]) - (counts[0] - 1) / 2) * pitch + container.centre[0]
+    ys = (np.arange(counts[1]) - (counts[1] - 1) / 2) * pitch + container.centre[1]
+    return np.array([(x, y) for x in xs for y in ys])
+
+
+def pour(world: World, container: Container, material, sim: SimConfig, rng: np.random.Generator) -> Pile:
+    """Pour ``material.item_count()`` items into ``container`` in waves and let them settle."""
+    total = material.item_count()
+    grid = wave_grid(container, material.size)
+    pile = Pile(world, container, [], material.item_masses(total))
+    jitter = 0.25 * POUR_GAP
+    while len(pile.bodies) < total:
+        count = min(len(grid), total - len(pile.bodies))
+        chosen = grid[rng.permutation(len(grid))[:count]]
+        base = (pile.top_z() if pile.bodies else container.floor_z) + POUR_DROP
+        xyz = np.column_stack([chosen + rng.uniform(-jitter, jitter, size=chosen.shape), np.full(count, base + material.size / 2)])
+        wave = material.create_items(world.client, xyz, random_orientations(rng, count))
+        pile.bodies.extend(wave)
+        world.step(world.steps_for(math.sqrt(2 * (POUR_DROP + material.size) / 9.81)))
+        pile.settle(sim, bodies=wave, speed=LANDED_SPEED, max_time=0.3)
+    pile.settle(sim)
+    return pile

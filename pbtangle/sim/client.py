@@ -1,0 +1,50 @@
+"""One physics world per job.
+
+Every job opens its own ``BulletClient`` (never the global ``pybullet`` module),
+because Hydra's joblib launcher reuses worker processes and any module-level
+engine state would leak from one job into the next.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+
+@dataclass(frozen=True)
+class PhysicsSettings:
+    """Engine settings; see conf/sim/default.yaml for why each value was chosen."""
+
+    time_step: float = 1e-3
+    solver_iterations: int = 50
+    contact_erp: float = 0.2
+    contact_breaking_threshold: float = 1e-3
+    gravity: float = -9.81
+
+
+def configure(client: BulletClient, settings: PhysicsSettings) -> None:
+    """Apply ``settings`` to an open client (also after ``resetSimulation``)."""
+    client.setGravity(0.0, 0.0, settings.gravity)
+    client.setPhysicsEngineParameter(
+        fixedTimeStep=settings.time_step,
+        numSolverIterations=settings.solver_iterations,
+        numSubSteps=0,
+        contactERP=settings.contact_erp,
+        contactBreakingThreshold=settings.contact_breaking_threshold,
+        deterministicOverlappingPairs=1,
+    )
+
+
+@contextlib.contextmanager
+def physics_client(settings: PhysicsSettings) -> Iterator[BulletClient]:
+    """A headless (DIRECT) client, configured, and always disconnected on exit."""
+    client = BulletClient(connection_mode=pybullet.DIRECT)
+    try:
+        configure(client, settings)
+        yield client
+    finally:
+        client.disconnect()

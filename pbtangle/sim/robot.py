@@ -1,0 +1,248 @@
+"""The Sawyer arm with the Actobotics gripper: IK, joint and aperture control, pick motions.
+
+Picking uses three degrees of motion (SPEC 2): the tool points straight down and only
+its position and yaw change.  Moves through free space above the pile touch nothing,
+so they are made kinematically (joints reset to the IK solution); every motion that can
+touch material -- lowering into the pile, closing, spreading, lifting -- is stepped in
+the physics with the arm and plate motors doing the work.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import yourdfpy
+from pybullet_utils.bullet_client import BulletClient
+
+from pbtangle.config import GripperConfig, RobotConfig
+from pbtangle.sim.assets import mounted_robot_urdf, resource_dir
+from pbtangle.sim.world import World
+
+ARM_JOINTS = tuple(f"right_j{i}" for i in range(7))
+PLATE_JOINTS = ("left_plate_joint", "right_plate_joint")
+TOOL_LINK = "tool_tip"
+IK_TOLERANCE = 2e-4  # m: IK solutions are refined until the tool point is this close
+
+
+class IKError(RuntimeError):
+    """A pose the arm cannot reach with the tool pointing down."""
+
+
+@dataclass(frozen=True)
+class PlateGeometry:
+    """Plate sizes read from the gripper URDF (the single source of truth)."""
+
+    thickness: float  # m, along the opening direction
+    width: float  # m, lateral, along the plate face
+    length: float  # m, along the tool axis
+    max_aperture: float  # m, from the joint limits
+
+    @classmethod
+    def from_urdf(cls) -> PlateGeometry:
+        urdf = yourdfpy.URDF.load(str(resource_dir("urdf") / "actobotics_gripper.urdf"), load_meshes=False)
+        size = urdf.link_map["left_plate"].collisions[0].geometry.box.size
+        upper = urdf.joint_map["left_plate_joint"].limit.upper
+        return cls(thickness=float(size[0]), width=float(size[1]), length=float(size[2]), max_aperture=2 * upper)
+
+
+def down_orientation(client: BulletClient, yaw: float) -> tuple[float, ...]:
+    """Quaternion of a tool frame whose z axis points straight down, turned by ``yaw``.
+
+    The plates open along the tool x axis, so ``yaw`` is the opening direction in the
+    world xy plane.
+    """
+    return client.getQuaternionFromEuler((math.pi, 0.0, yaw))
+
+
+class Robot:
+    """One Sawyer + Actobotics multibody in a world."""
+
+    def __init__(self, world: World, cfg: RobotConfig, gripper: GripperConfig):
+        self.world = world
+        self.client = world.client
+        self.cfg = cfg
+        self.gripper = gripper
+        self.plates = PlateGeometry.from_urdf()
+        self.body = self.client.loadURDF(
+            str(mounted_robot_urdf()),
+            basePosition=cfg.base,
+            useFixedBase=True,
+            flags=self.client.URDF_USE_INERTIA_FROM_FILE,
+        )
+        names = {self.client.getJointInfo(self.body, j)[1].decode(): j for j in range(self.client.getNumJoints(self.body))}
+        links = {self.client.getJointInfo(self.body, j)[12].decode(): j for j in range(self.client.getNumJoints(self.body))}
+        self.arm = [names[n] for n in ARM_JOINTS]
+        self.plate_joints = [names[n] for n in PLATE_JOINTS]
+        self.tool = links[TOOL_LINK]
+        self.arm_lower = np.array([self.client.getJointInfo(self.body, j)[8] for j in self.arm])
+        self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
+        self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
+        self.q = np.array(cfg.neutral, dtype=float)
+        self.half_aperture = 0.5 * self.plates.max_aperture
+        self.reset(self.q, self.plates.max_aperture)
+
+    # --- kinematics -------------------------------------------------------------------
+
+    def solve_ik(self, position: np.ndarray, yaw: float, seed: np.ndarray | None = None) -> np.ndarray:
+        """Joint angles that put the tool point at ``position``, pointing down, at ``yaw``.
+
+        PyBullet's IK starts from the body's current joint state (its ``currentPositions``
+        argument does not seed it), so the search runs on a scratch state that is put
+        back afterwards; each round restarts from the last answer until the engine's own
+        forward kinematics confirm the tool point.
+        """
+        target = np.asarray(position, dtype=float)
+        orientation = down_orientation(self.client, yaw)
+        saved = [self.client.getJointState(self.body, j)[:2] for j in self.arm]
+        q = np.array(self.q if seed is None else seed, dtype=float)
+        try:
+            for _ in range(6):
+                self._set_arm(q)
+                solution = self.client.calculateInverseKinematics(
+                    self.body, self.tool, target.tolist(), orientation, maxNumIterations=200, residualThreshold=1e-8
+                )
+                q = np.clip(np.array(solution[:7]), self.arm_lower, self.arm_upper)
+                self._set_arm(q)
+                position_now = np.array(self.client.getLinkState(self.body, self.tool, computeForwardKinematics=True)[4])
+                if np.linalg.norm(position_now - target) < IK_TOLERANCE:
+                    return q
+        finally:
+            for j, (value, velocity) in zip(self.arm, saved):
+                self.client.resetJointState(self.body, j, value, velocity)
+        raise IKError(f"no top-down IK solution within {IK_TOLERANCE * 1e3:.1f} mm at {target.round(4).tolist()}, yaw {yaw:.3f}")
+
+    def _set_arm(self, q: np.ndarray) -> None:
+        for j, value in zip(self.arm, q):
+            self.client.resetJointState(self.body, j, value, 0.0)
+
+    def tool_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """World position and 3x3 rotation of the tool point."""
+        state = self.client.getLinkState(self.body, self.tool, computeForwardKinematics=True)
+        rotation = np.array(self.client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.array(state[4]), rotation
+
+    def aperture(self) -> float:
+        """Current distance between the plates' inner faces (m)."""
+        return sum(self.client.getJointState(self.body, j)[0] for j in self.plate_joints)
+
+    # --- control ----------------------------------------------------------------------
+
+    def reset(self, q: np.ndarray, aperture: float) -> None:
+        """Place the arm and plates kinematically (a free-space move) and hold them there."""
+        self.q = np.asarray(q, dtype=float)
+        self.half_aperture = 0.5 * aperture
+        self._set_arm(self.q)
+        for j in self.plate_joints:
+            self.client.resetJointState(self.body, j, self.half_aperture, 0.0)
+        self._command_arm(self.q, np.zeros(7))
+        self.hold_plates(self.half_aperture)
+
+    def move_above(self, x: float, y: float, z: float, yaw: float, aperture: float) -> None:
+        """Free-space move: tool point to (x, y, z), pointing down at ``yaw``, plates set to ``aperture``.
+
+        The plates are symmetric, so ``yaw`` and ``yaw + pi`` are the same grasp; the
+        wrist takes whichever of the two its joint limits allow.
+        """
+        target = np.array([x, y, z])
+        failure: IKError | None = None
+        for candidate in (yaw, yaw - math.pi, yaw + math.pi):
+            try:
+                q = self.solve_ik(target, candidate, seed=np.array(self.cfg.neutral))
+            except IKError as error:
+                failure = error
+                continue
+            self.yaw = candidate
+            self.reset(q, aperture)
+            return
+        raise failure
+
+    def _command_arm(self, q: np.ndarray, qdot: np.ndarray) -> None:
+        self.client.setJointMotorControlArray(
+            self.body,
+            self.arm,
+            self.client.POSITION_CONTROL,
+            targetPositions=q.tolist(),
+            targetVelocities=qdot.tolist(),
+            forces=self.arm_effort,
+            positionGains=[0.3] * 7,
+            velocityGains=[1.0] * 7,
+        )
+
+    def hold_plates(self, half_aperture: float, force: float | None = None) -> None:
+        """Position-hold both plates at ``half_aperture`` with the servo's force per plate."""
+        per_plate = 0.5 * self.gripper.squeeze_force if force is None else force
+        self.client.setJointMotorControlArray(
+            self.body,
+            self.plate_joints,
+            self.client.POSITION_CONTROL,
+            targetPositions=[half_aperture, half_aperture],
+            forces=[per_plate, per_plate],
+        )
+
+    def move_vertical(self, z: float, speed: float, after=None) -> None:
+        """Straight-line tool motion to height ``z`` at ``speed``, stepped in the physics.
+
+        Joint targets come from IK at 2 mm waypoints, interpolated per step, so the
+        tool follows the vertical line without an IK call in every step.
+        """
+        start, _ = self.tool_pose()
+        distance = abs(z - start[2])
+        steps = self.world.steps_for(distance / speed)
+        waypoints = max(2, int(math.ceil(distance / 0.002)) + 1)
+        heights = np.linspace(start[2], z, waypoints)
+        path = [self.q]
+        for h in heights[1:]:
+            path.append(self.solve_ik(np.array([start[0], start[1], h]), self.yaw, seed=path[-1]))
+        path = np.array(path)
+        fractions = np.linspace(0.0, 1.0, waypoints)
+        for k in range(1, steps + 1):
+            s = k / steps
+            q = np.array([np.interp(s, fractions, path[:, i]) for i in range(7)])
+            qdot = (q - self.q) / self.world.time_step
+            self.q = q
+            self._command_arm(q, qdot)
+            self.world.step(1, after=after)
+
+    def plate_contacts(self):
+        """Contact points on the two plates (pybullet tuples)."""
+        points = []
+        for j in self.plate_joints:
+            points.extend(self.client.getContactPoints(bodyA=self.body, linkIndexA=j))
+        return points
+
+    def plate_normal_force(self) -> tuple[float, float]:
+        """Summed normal force on each plate (N)."""
+        return tuple(
+            sum(cp[9] for cp in self.client.getContactPoints(bodyA=self.body, linkIndexA=j)) for j in self.plate_joints
+        )
+
+    def drive_plates(self, half_aperture: float, speed: float, force: float) -> None:
+        """Servo command: move both plates toward ``half_aperture`` at ``speed``, pushing with at most ``force`` each."""
+        for j in self.plate_joints:
+            self.client.setJointMotorControl2(
+                self.body, j, self.client.POSITION_CONTROL, targetPosition=half_aperture, force=force, maxVelocity=speed
+            )
+
+    def close(self, after=None, stall_time: float = 0.03, max_time: float = 1.0) -> None:
+        """Close like the hobby servo: at its speed until the plates stall on what they hold.
+
+        The plates keep squeezing with the servo's force afterwards (the command stays
+        in force), as the real servo holds its stall torque while the arm lifts.
+        """
+        self.drive_plates(0.0, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        still = 0
+        for _ in range(self.world.steps_for(max_time)):
+            self.world.step(1, after=after)
+            moving = any(abs(self.client.getJointState(self.body, j)[1]) > 0.02 * self.gripper.plate_speed for j in self.plate_joints)
+            still = 0 if moving else still + 1
+            if still * self.world.time_step >= stall_time:
+                return
+
+    def open_to(self, aperture: float, after=None) -> None:
+        """Open the plates outward to ``aperture`` at the servo's speed (the spread, or a release)."""
+        target = 0.5 * min(aperture, self.plates.max_aperture)
+        distance = max(0.0, target - 0.5 * self.aperture())
+        self.drive_plates(target, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        self.world.step(self.world.steps_for(distance / self.gripper.plate_speed + 0.02), after=after)

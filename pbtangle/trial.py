@@ -1,0 +1,199 @@
+"""One pick: execute a :class:`PickPlan` on the robot and measure what it lifted.
+
+The sequence follows SPEC 4.1 / 4.4: above the pile -> yaw -> aperture -> lower until
+the plate tips just clear the floor -> (spread outward) -> close -> lift to a fixed
+height -> hold -> read.  The reading sums the items that hang from the gripper at that
+height, reached through contacts from the plates and touching neither the container
+nor anything left below -- exactly what a scale under the dropped portion would weigh.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from pbtangle.config import MM, RunConfig
+from pbtangle.materials.pile import Pile
+from pbtangle.scale import ScaleModel
+from pbtangle.sim.robot import Robot
+from pbtangle.strategies import PickPlan
+
+PENETRATION_BOUND = 0.2  # fraction of the thinnest feature: deeper plate overlap invalidates a trial
+HANG_CLEARANCE = 0.005  # m: a lifted item's lowest point is at least this far above the pile's top
+
+
+@dataclass
+class Lifted:
+    """What hung from the gripper at the lift height."""
+
+    bodies: list[int]
+    between: list[int]  # gripped: touching a plate or lying between the plates
+    entangled: list[int]  # hanging on gripped items only
+    worst_item_overlap: float  # m, deepest item-item overlap among the lifted ones
+
+
+@dataclass
+class TrialRecord:
+    """One row of trials.csv (ARCHITECTURE.md: the TrialRecord contract)."""
+
+    experiment: str
+    trial: int
+    seed: int
+    strategy: str
+    material: str
+    protrusion_length_mm: float
+    pile_mass_g: float
+    aperture_mm: float
+    target_mass_g: float | None
+    picked_mass_g: float
+    true_mass_g: float
+    n_lifted: int
+    n_between: int
+    n_entangled: int
+    valid: bool
+    discarded: bool
+    invalid_reason: str
+    max_penetration_mm: float
+    max_item_overlap_mm: float
+    final_aperture_mm: float
+    plate_force_n: float
+    x: float
+    y: float
+    yaw_deg: float
+    spread_direction_deg: float | None
+    spread_width_mm: float | None
+    wall_s: float
+    sim_s: float
+    physics_s: float
+
+    def as_row(self) -> dict:
+        return asdict(self)
+
+
+class PenetrationMonitor:
+    """Deepest plate-item overlap seen over every stepped moment of a trial."""
+
+    def __init__(self, robot: Robot, items: list[int]):
+        self.robot = robot
+        self.items = frozenset(items)
+        self.worst = 0.0
+
+    def __call__(self) -> None:
+        for cp in self.robot.plate_contacts():
+            if cp[2] in self.items and -cp[8] > self.worst:
+                self.worst = -cp[8]
+
+
+def lifted_items(robot: Robot, pile: Pile, floor_top: float) -> Lifted:
+    """Items held up by the gripper, found through the contact graph from the plates."""
+    client = robot.client
+    item_set = set(pile.bodies)
+    aabb_min = {b: client.getAABB(b)[0][2] for b in pile.bodies}
+    hanging = {b for b in pile.bodies if aabb_min[b] > floor_top + HANG_CLEARANCE}
+    touching = {cp[2] for cp in robot.plate_contacts() if cp[2] in hanging}
+    held, queue, worst = set(touching), deque(touching), 0.0
+    while queue:
+        body = queue.popleft()
+        for cp in client.getContactPoints(bodyA=body):
+            other = cp[2]
+            if other in item_set:
+                worst = max(worst, -cp[8])
+                if other in hanging and other not in held:
+                    held.add(other)
+                    queue.append(other)
+    between = [b for b in held if b in touching or _between_plates(robot, client.getBasePositionAndOrientation(b)[0])]
+    entangled = [b for b in held if b not in set(between)]
+    return Lifted(sorted(held), sorted(between), sorted(entangled), worst)
+
+
+def _between_plates(robot: Robot, point) -> bool:
+    """Whether ``point`` lies in the volume swept between the two plates."""
+    position, rotation = robot.tool_pose()
+    local = rotation.T @ (np.asarray(point) - position)
+    half_gap = 0.5 * robot.aperture()
+    return abs(local[0]) <= half_gap and abs(local[1]) <= 0.5 * robot.plates.width and -robot.plates.length <= local[2] <= 0.0
+
+
+def run_pick(
+    cfg: RunConfig,
+    robot: Robot,
+    pile: Pile,
+    plan: PickPlan,
+    scale: ScaleModel,
+    rng: np.random.Generator,
+    *,
+    experiment: str,
+    trial: int,
+    seed: int,
+    material,
+    strategy_name: str,
+    discard_empty: bool,
+) -> TrialRecord:
+    """Execute ``plan`` on a settled ``pile`` and measure it; the pile is left as the pick left it."""
+    world = robot.world
+    wall_start, sim_start, physics_start = time.perf_counter(), world.sim_time, world.physics_wall
+    floor = pile.container.floor_z
+    pile_top = pile.top_z()
+    monitor = PenetrationMonitor(robot, pile.bodies)
+
+    robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
+    robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=monitor)
+    if plan.spread_width is not None:
+        robot.open_to(plan.spread_width, after=monitor)
+    robot.close(after=monitor)
+    final_aperture = robot.aperture()
+    robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=monitor)
+    world.step(world.steps_for(cfg.robot.hold_time), after=monitor)
+
+    lifted = lifted_items(robot, pile, pile_top)
+    force = float(np.mean(robot.plate_normal_force()))
+    index = {b: i for i, b in enumerate(pile.bodies)}
+    true_mass = float(sum(pile.masses[index[b]] for b in lifted.bodies))
+    speeds = pile.speeds()
+    reasons = []
+    if not np.all(np.isfinite(speeds)) or speeds.max() > cfg.sim.blowup_speed:
+        reasons.append(f"physics blow-up: an item moved at {np.nanmax(speeds):.1f} m/s")
+    if pile.escaped() - len(lifted.bodies) > 0:
+        reasons.append(f"{pile.escaped() - len(lifted.bodies)} item(s) left the container")
+    bound = PENETRATION_BOUND * material.thinnest_feature
+    if monitor.worst > bound:
+        reasons.append(f"plate penetration {monitor.worst / MM:.3f} mm beyond {bound / MM:.3f} mm")
+    reading = scale.read(true_mass * 1e3, rng)
+    plan_row = plan.as_row()
+    return TrialRecord(
+        experiment=experiment,
+        trial=trial,
+        seed=seed,
+        strategy=strategy_name,
+        material=material.name,
+        protrusion_length_mm=material.protrusion_length_mm,
+        pile_mass_g=material.pile_mass,
+        aperture_mm=plan.aperture / MM,
+        target_mass_g=None,
+        picked_mass_g=reading,
+        true_mass_g=true_mass * 1e3,
+        n_lifted=len(lifted.bodies),
+        n_between=len(lifted.between),
+        n_entangled=len(lifted.entangled),
+        valid=not reasons,
+        discarded=discard_empty and not lifted.bodies,
+        invalid_reason="; ".join(reasons),
+        max_penetration_mm=monitor.worst / MM,
+        max_item_overlap_mm=lifted.worst_item_overlap / MM,
+        final_aperture_mm=final_aperture / MM,
+        plate_force_n=force,
+        wall_s=time.perf_counter() - wall_start,
+        sim_s=world.sim_time - sim_start,
+        physics_s=world.physics_wall - physics_start,
+        **plan_row,
+    )
+
+
+def release(robot: Robot, pile: Pile, cfg: RunConfig) -> None:
+    """Open the plates over the container so that what was lifted falls back in (SPEC 5, E3)."""
+    robot.open_to(robot.plates.max_aperture)
+    pile.settle(cfg.sim)
+
