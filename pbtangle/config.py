@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
+from hydra.errors import InstantiationException
+from hydra.utils import instantiate
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 MAX_APERTURE_MM = 71.12  # Actobotics 637092: 2.8 in (SPEC 2, HARDWARE.md)
@@ -152,6 +154,21 @@ def register() -> None:
     """Put the run schema in Hydra's ConfigStore; conf/config.yaml builds on it, so every
     YAML value is type-checked (and unknown keys refused) as Hydra composes."""
     ConfigStore.instance().store(name=SCHEMA_NAME, node=RunConfig)
+
+
+def build(node: Any) -> Any:
+    """Instantiate a ``_target_`` node (a material, a strategy), keeping a :class:`ConfigError` as it is.
+
+    Hydra wraps errors raised inside a target's constructor; the user should see the
+    one-line message naming the field, not the wrapper.
+    """
+    try:
+        return instantiate(node)
+    except InstantiationException as error:
+        cause = error.__cause__
+        if isinstance(cause, ConfigError):
+            raise cause from None
+        raise
 
 
 def resolve(cfg: DictConfig) -> RunConfig:

@@ -21,12 +21,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
 import pbtangle
-from pbtangle.config import ConfigError, RunConfig, resolve
+from pbtangle.config import ConfigError, RunConfig, build, resolve
 from pbtangle.materials.pile import Pile, PileSnapshot, pour
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.client import PhysicsSettings, physics_client
@@ -135,8 +134,8 @@ def append_row(path: Path, row: dict) -> None:
 def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: bool = True) -> pd.DataFrame:
     """Run every trial of one job into ``output_dir``; returns the job's rows."""
     run = resolve(cfg)
-    material = instantiate(run.material)
-    strategy = instantiate(run.strategy)
+    material = build(run.material)
+    strategy = build(run.strategy)
     output_dir.mkdir(parents=True, exist_ok=True)
     results = output_dir / TRIALS_FILE
     cache = None if run.pile_cache is None else Path(run.pile_cache)

@@ -1,0 +1,24 @@
+"""Shared fixtures: composing the real Hydra config without running the app."""
+
+from __future__ import annotations
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from pbtangle.config import register
+from pbtangle.sim.assets import resource_dir
+
+
+@pytest.fixture
+def compose_config():
+    """compose_config(overrides) -> the DictConfig `python -m pbtangle` would run."""
+    register()
+
+    def _compose(overrides=()):
+        GlobalHydra.instance().clear()
+        with initialize_config_dir(config_dir=str(resource_dir("conf")), version_base="1.3"):
+            return compose(config_name="config", overrides=list(overrides))
+
+    yield _compose
+    GlobalHydra.instance().clear()

@@ -1,0 +1,62 @@
+"""Every bad value stops with one clear message naming its field."""
+
+from __future__ import annotations
+
+import pytest
+from hydra.errors import ConfigCompositionException
+
+from pbtangle.config import ConfigError, build, resolve
+from pbtangle.experiment import check_fits
+from pbtangle.sim.scene import container_for
+
+
+def test_defaults_resolve_to_the_study_defaults(compose_config):
+    run = resolve(compose_config())
+    material = build(run.material)
+    assert (material.name, material.protrusion_length, material.pile_mass) == ("staples", 10.0, 60.0)
+    assert run.gripper.aperture == 40.0 and run.gripper.aperture_m == pytest.approx(0.04)
+    assert build(run.strategy).name == "fp"
+    check_fits(material, container_for(run.scene))
+
+
+@pytest.mark.parametrize("aperture", ["80", "71.2", "0", "-5"])
+def test_aperture_outside_the_gripper_range_names_the_field(compose_config, aperture):
+    with pytest.raises(ConfigError, match=r"^gripper\.aperture: .*71\.12"):
+        resolve(compose_config([f"gripper.aperture={aperture}"]))
+
+
+def test_full_aperture_is_allowed(compose_config):
+    assert resolve(compose_config(["gripper.aperture=71.12"])).gripper.aperture == 71.12
+
+
+@pytest.mark.parametrize("length", ["0", "-2"])
+def test_non_positive_protrusion_length_names_the_field(compose_config, length):
+    run = resolve(compose_config([f"material.protrusion_length={length}"]))
+    with pytest.raises(ConfigError, match=r"^material\.protrusion_length: "):
+        build(run.material)
+
+
+def test_a_pile_too_big_for_its_box_names_the_field(compose_config):
+    run = resolve(compose_config(["material.pile_mass=2000"]))
+    with pytest.raises(ConfigError, match=r"^material\.pile_mass: 2000(\.0)? g .* container holds"):
+        check_fits(build(run.material), container_for(run.scene))
+
+
+def test_unknown_strategy_is_refused_naming_the_group(compose_config):
+    with pytest.raises(ConfigCompositionException, match=r"strategy/nonsense"):
+        compose_config(["strategy=nonsense"])
+
+
+def test_wrongly_typed_value_is_refused_naming_the_key(compose_config):
+    with pytest.raises(Exception, match=r"gripper\.aperture"):
+        compose_config(["gripper.aperture=wide"])
+
+
+def test_unknown_key_is_refused(compose_config):
+    with pytest.raises(Exception, match=r"apperture"):
+        compose_config(["gripper.apperture=40"])
+
+
+def test_trials_must_be_positive(compose_config):
+    with pytest.raises(ConfigError, match=r"^trials: "):
+        resolve(compose_config(["trials=0"]))
