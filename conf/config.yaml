@@ -7,6 +7,7 @@ defaults:
   - robot: sawyer_actobotics
   - material: staples
   - strategy: fp
+  - camera: d435i
   - sim: default
   - experiment: null
   - _self_
@@ -14,6 +15,7 @@ defaults:
 trials: 2          # about 2 minutes on a 2-core machine with the default 60 g staple pile
 seed: 0
 pile_cache: runs/piles
+save_maps: false   # true: PNGs of depth, GI and entanglement maps per trial (strategies that look)
 
 gripper:
   aperture: 40.0         # mm, w: opening before closing (0 < w <= 71.12)

@@ -59,6 +59,15 @@ class GripperConfig:
         return 0.5 * MAX_APERTURE_MM * MM / self.full_stroke_time
 
 
+@dataclass(frozen=True)
+class Refinement:
+    """Engine settings while the plates squeeze (see conf/sim/default.yaml, grip_*)."""
+
+    substeps: int
+    solver_iterations: int
+    contact_erp: float
+
+
 @dataclass
 class SimConfig:
     """Physics settings; conf/sim/default.yaml says why each was chosen."""
@@ -70,12 +79,21 @@ class SimConfig:
     settle_speed: float = 0.005  # m/s: an item is at rest below this
     settle_max_time: float = 3.0  # s of simulated time before settling gives up
     blowup_speed: float = 5.0  # m/s: any item faster than this means the physics blew up
+    grip_substeps: int = 8  # steps per time_step while the plates squeeze
+    grip_solver_iterations: int = 100
+    grip_contact_erp: float = 0.8
 
     def __post_init__(self) -> None:
         require(0.0 < self.time_step <= 0.01, "sim.time_step", f"{self.time_step} s must be in (0, 0.01]")
         require(self.solver_iterations >= 1, "sim.solver_iterations", "must be at least 1")
         require(self.settle_speed > 0.0, "sim.settle_speed", "must be positive")
         require(self.settle_max_time > 0.0, "sim.settle_max_time", "must be positive")
+        require(self.grip_substeps >= 1, "sim.grip_substeps", "must be at least 1")
+        require(0.0 < self.grip_contact_erp <= 1.0, "sim.grip_contact_erp", "must be in (0, 1]")
+
+    @property
+    def grip_refinement(self) -> Refinement:
+        return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp)
 
 
 @dataclass
@@ -113,12 +131,14 @@ class RobotConfig:
     name: str = MISSING
     base: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, pedestal on the floor
     neutral: list[float] = field(default_factory=lambda: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, 3.3161])
-    approach_clearance: float = 10.0  # mm above the highest item before lowering
-    lower_speed: float = 0.1  # m/s
+    approach_clearance: float = 3.0  # mm above the highest item before lowering
+    lower_speed: float = 0.05  # m/s
     lift_speed: float = 0.2  # m/s
-    lift_height: float = 60.0  # mm above the pile top: where the scale is read
+    lift_height: float = 40.0  # mm above the pile top: where the scale is read
     tip_clearance: float = 0.5  # mm between plate tips and the container floor at insertion
-    hold_time: float = 0.15  # s held still at the lift height before the reading
+    insertion_force: float = 10.0  # N of resistance that halts the guarded descent into the pile
+    backoff: float = 0.5  # mm the tool retracts after a halted descent, to free what the tips pressed
+    hold_time: float = 0.1  # s held still at the lift height before the reading
 
     def __post_init__(self) -> None:
         require(len(self.base) == 3, "robot.base", "needs x, y, z")
@@ -140,7 +160,9 @@ class RunConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     material: Any = MISSING
     strategy: Any = MISSING
+    camera: Any = MISSING
     experiment: Any = None
+    save_maps: bool = False  # PNGs of the depth image and the GI / entanglement maps for every trial
 
     def __post_init__(self) -> None:
         require(self.trials >= 1, "trials", f"{self.trials} must be at least 1")

@@ -28,7 +28,8 @@ import pbtangle
 from pbtangle.config import ConfigError, RunConfig, build, resolve
 from pbtangle.materials.pile import Pile, PileSnapshot, pour
 from pbtangle.scale import ScaleModel
-from pbtangle.sim.client import PhysicsSettings, physics_client
+from pbtangle.sim.camera import CameraSpec, OverheadCamera
+from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import Robot
 from pbtangle.sim.scene import Container, Scene, build_scene, container_for
 from pbtangle.sim.world import World
@@ -49,21 +50,11 @@ class Stage:
     pile: Pile | None = None
 
 
-def physics_settings(run: RunConfig) -> PhysicsSettings:
-    sim = run.sim
-    return PhysicsSettings(
-        time_step=sim.time_step,
-        solver_iterations=sim.solver_iterations,
-        contact_erp=sim.contact_erp,
-        contact_breaking_threshold=sim.contact_breaking_threshold,
-    )
-
-
 @contextlib.contextmanager
 def stage(run: RunConfig) -> Iterator[Stage]:
     """A fresh world with the scene and the robot (parked high above it)."""
-    with physics_client(physics_settings(run)) as client:
-        world = World(client, run.sim.time_step)
+    with physics_client(run.sim) as client:
+        world = World(client, run.sim)
         scene = build_scene(client, run.scene)
         robot = Robot(world, run.robot, run.gripper)
         centre = scene.container.centre
@@ -136,6 +127,7 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
     run = resolve(cfg)
     material = build(run.material)
     strategy = build(run.strategy)
+    camera = build(run.camera)
     output_dir.mkdir(parents=True, exist_ok=True)
     results = output_dir / TRIALS_FILE
     cache = None if run.pile_cache is None else Path(run.pile_cache)
@@ -154,15 +146,25 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
     done = finished_trials(results)
     todo = [i for i in range(run.trials) if i not in done]
     for trial in tqdm(todo, desc=f"{strategy.name} {material.name}", unit="pick", disable=not progress):
-        record = one_trial(run, material, strategy, snapshot, trial, experiment)
+        maps = output_dir / "maps" / f"trial{trial:04d}" if run.save_maps else None
+        record = one_trial(run, material, strategy, camera, snapshot, trial, experiment, maps)
         append_row(results, record.as_row() | {"code_version": version})
     meta["total_wall_s"] = time.perf_counter() - started
     (output_dir / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str))
     return pd.read_csv(results)
 
 
-def one_trial(run: RunConfig, material, strategy, snapshot: PileSnapshot, trial: int, experiment: str) -> TrialRecord:
-    """Trial ``trial``: rebuild the pile, re-pack it with this trial's vibration, pick, measure."""
+def one_trial(
+    run: RunConfig,
+    material,
+    strategy,
+    camera: CameraSpec,
+    snapshot: PileSnapshot,
+    trial: int,
+    experiment: str,
+    maps: Path | None = None,
+) -> TrialRecord:
+    """Trial ``trial``: rebuild the pile, re-pack it with this trial's vibration, look, plan, pick, measure."""
     rng = np.random.default_rng([run.seed, 1, trial])
     with stage(run) as st:
         pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
@@ -175,7 +177,14 @@ def one_trial(run: RunConfig, material, strategy, snapshot: PileSnapshot, trial:
             max_aperture=st.robot.plates.max_aperture,
             rng=rng,
         )
-        plan = strategy.plan(None, context)
+        observation = None
+        if strategy.needs_observation:
+            area = (float(container.inner[0]), float(container.inner[1]))
+            observation = OverheadCamera(st.world.client, camera, container.centre, area).render(rng)
+        plan = strategy.plan(observation, context)
+        if maps is not None and observation is not None:
+            maps.parent.mkdir(parents=True, exist_ok=True)
+            strategy.save_debug_maps(observation, maps)
         scale = ScaleModel.from_scene(run.scene, np.random.default_rng([run.seed, 2]))
         return run_pick(
             run,

@@ -21,7 +21,8 @@ from pbtangle.scale import ScaleModel
 from pbtangle.sim.robot import Robot
 from pbtangle.strategies import PickPlan
 
-PENETRATION_BOUND = 0.2  # fraction of the thinnest feature: deeper plate overlap invalidates a trial
+HOLD_PENETRATION_BOUND = 0.2  # of the thinnest feature: a lifted item held deeper is held by overlap, not contact
+PASS_THROUGH_BOUND = 0.5  # of the thinnest feature: past half of it a wire can pass through a plate
 HANG_CLEARANCE = 0.005  # m: a lifted item's lowest point is at least this far above the pile's top
 
 
@@ -33,6 +34,7 @@ class Lifted:
     between: list[int]  # gripped: touching a plate or lying between the plates
     entangled: list[int]  # hanging on gripped items only
     worst_item_overlap: float  # m, deepest item-item overlap among the lifted ones
+    worst_plate_overlap: float  # m, deepest plate-item overlap of the lifted ones, at the reading
 
 
 @dataclass
@@ -56,15 +58,18 @@ class TrialRecord:
     valid: bool
     discarded: bool
     invalid_reason: str
-    max_penetration_mm: float
+    max_penetration_mm: float  # deepest plate-item overlap at any step of the pick
+    hold_penetration_mm: float  # deepest plate overlap of a lifted item, at the reading
     max_item_overlap_mm: float
     final_aperture_mm: float
+    tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
     plate_force_n: float
     x: float
     y: float
     yaw_deg: float
     spread_direction_deg: float | None
     spread_width_mm: float | None
+    plan_note: str
     wall_s: float
     sim_s: float
     physics_s: float
@@ -93,7 +98,9 @@ def lifted_items(robot: Robot, pile: Pile, floor_top: float) -> Lifted:
     item_set = set(pile.bodies)
     aabb_min = {b: client.getAABB(b)[0][2] for b in pile.bodies}
     hanging = {b for b in pile.bodies if aabb_min[b] > floor_top + HANG_CLEARANCE}
-    touching = {cp[2] for cp in robot.plate_contacts() if cp[2] in hanging}
+    plate_points = [cp for cp in robot.plate_contacts() if cp[2] in hanging]
+    touching = {cp[2] for cp in plate_points}
+    plate_overlap = max([0.0, *(-cp[8] for cp in plate_points)])
     held, queue, worst = set(touching), deque(touching), 0.0
     while queue:
         body = queue.popleft()
@@ -106,7 +113,7 @@ def lifted_items(robot: Robot, pile: Pile, floor_top: float) -> Lifted:
                     queue.append(other)
     between = [b for b in held if b in touching or _between_plates(robot, client.getBasePositionAndOrientation(b)[0])]
     entangled = [b for b in held if b not in set(between)]
-    return Lifted(sorted(held), sorted(between), sorted(entangled), worst)
+    return Lifted(sorted(held), sorted(between), sorted(entangled), worst, plate_overlap)
 
 
 def _between_plates(robot: Robot, point) -> bool:
@@ -140,15 +147,20 @@ def run_pick(
     monitor = PenetrationMonitor(robot, pile.bodies)
 
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
-    robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=monitor)
-    if plan.spread_width is not None:
-        robot.open_to(plan.spread_width, after=monitor)
-    robot.close(after=monitor)
-    final_aperture = robot.aperture()
-    robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=monitor)
-    world.step(world.steps_for(cfg.robot.hold_time), after=monitor)
-
-    lifted = lifted_items(robot, pile, pile_top)
+    with world.refined(cfg.sim.grip_refinement):
+        inserted = robot.move_vertical(
+            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=monitor, stop_force=cfg.robot.insertion_force
+        )
+        if not inserted:
+            robot.move_vertical(robot.halted_at + cfg.robot.backoff * MM, cfg.robot.lower_speed, after=monitor)
+        insertion_depth = robot.tool_pose()[0][2] - floor
+        if plan.spread_width is not None:
+            robot.open_to(plan.spread_width, after=monitor)
+        robot.close(pile.bodies, after=monitor)
+        final_aperture = robot.aperture()
+        robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=monitor)
+        robot.step(world.steps_for(cfg.robot.hold_time), after=monitor)
+        lifted = lifted_items(robot, pile, pile_top)
     force = float(np.mean(robot.plate_normal_force()))
     index = {b: i for i, b in enumerate(pile.bodies)}
     true_mass = float(sum(pile.masses[index[b]] for b in lifted.bodies))
@@ -158,9 +170,12 @@ def run_pick(
         reasons.append(f"physics blow-up: an item moved at {np.nanmax(speeds):.1f} m/s")
     if pile.escaped() - len(lifted.bodies) > 0:
         reasons.append(f"{pile.escaped() - len(lifted.bodies)} item(s) left the container")
-    bound = PENETRATION_BOUND * material.thinnest_feature
-    if monitor.worst > bound:
-        reasons.append(f"plate penetration {monitor.worst / MM:.3f} mm beyond {bound / MM:.3f} mm")
+    hold_bound = HOLD_PENETRATION_BOUND * material.thinnest_feature
+    if lifted.worst_plate_overlap > hold_bound:
+        reasons.append(f"a lifted item overlaps a plate by {lifted.worst_plate_overlap / MM:.3f} mm (> {hold_bound / MM:.3f} mm)")
+    pass_bound = PASS_THROUGH_BOUND * material.thinnest_feature
+    if monitor.worst > pass_bound:
+        reasons.append(f"plate penetration {monitor.worst / MM:.3f} mm during the pick (> {pass_bound / MM:.3f} mm)")
     reading = scale.read(true_mass * 1e3, rng)
     plan_row = plan.as_row()
     return TrialRecord(
@@ -182,8 +197,10 @@ def run_pick(
         discarded=discard_empty and not lifted.bodies,
         invalid_reason="; ".join(reasons),
         max_penetration_mm=monitor.worst / MM,
+        hold_penetration_mm=lifted.worst_plate_overlap / MM,
         max_item_overlap_mm=lifted.worst_item_overlap / MM,
         final_aperture_mm=final_aperture / MM,
+        tip_height_mm=insertion_depth / MM,
         plate_force_n=force,
         wall_s=time.perf_counter() - wall_start,
         sim_s=world.sim_time - sim_start,

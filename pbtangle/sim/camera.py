@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from pybullet_utils.bullet_client import BulletClient
 
+from pbtangle.config import require
 from pbtangle.perception.observation import Observation
 
 # Camera axes in world axes (columns): x → +x, y → −y, z (optical axis) → −z.
@@ -41,16 +42,14 @@ class CameraSpec:
     noise: bool = True
     subpixel: float = 0.08
     baseline: float = 0.05
+    min_height: float = 0.2  # m: the D435i's minimum range (~0.17 m at 848 px) plus a margin
 
     def __post_init__(self) -> None:
-        if self.width <= 0 or self.height <= 0:
-            raise ValueError("image size must be positive")
-        if not 0.0 < self.hfov_deg < 180.0:
-            raise ValueError("hfov_deg must lie in (0, 180)")
-        if not 0.0 < self.near < self.far:
-            raise ValueError("need 0 < near < far")
-        if self.subpixel < 0.0 or self.baseline <= 0.0:
-            raise ValueError("need subpixel >= 0 and baseline > 0")
+        require(self.width > 0 and self.height > 0, "camera.width", "image size must be positive")
+        require(0.0 < self.hfov_deg < 180.0, "camera.hfov_deg", "must lie in (0, 180)")
+        require(0.0 < self.near < self.far, "camera.near", "need 0 < near < far")
+        require(self.near < self.min_height < self.far, "camera.min_height", "must lie between near and far")
+        require(self.subpixel >= 0.0 and self.baseline > 0.0, "camera.subpixel", "need subpixel >= 0 and baseline > 0")
 
     @property
     def vfov_deg(self) -> float:
@@ -78,6 +77,9 @@ def camera_height_to_cover(area_x: float, area_y: float, spec: CameraSpec) -> fl
 class OverheadCamera:
     """A depth camera straight above ``look_at`` whose view just covers ``area_size``.
 
+    A small area (the staple box) would bring the camera inside the sensor's minimum
+    range; it then stands at ``spec.min_height`` and sees a little more than the area.
+
     ``look_at`` is the centre of the picking area on its surface (x, y, z) and
     ``area_size`` its (x, y) extent in metres.
     """
@@ -91,7 +93,7 @@ class OverheadCamera:
     ) -> None:
         self.client = client
         self.spec = spec
-        self.height = camera_height_to_cover(*area_size, spec)
+        self.height = max(camera_height_to_cover(*area_size, spec), spec.min_height)
         if not spec.near < self.height < spec.far:
             raise ValueError(
                 f"camera height {self.height:.3f} m lies outside the clip range "

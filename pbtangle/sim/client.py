@@ -9,26 +9,17 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator
-from dataclasses import dataclass
-
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
+from pbtangle.config import SimConfig
 
-@dataclass(frozen=True)
-class PhysicsSettings:
-    """Engine settings; see conf/sim/default.yaml for why each value was chosen."""
-
-    time_step: float = 1e-3
-    solver_iterations: int = 50
-    contact_erp: float = 0.2
-    contact_breaking_threshold: float = 1e-3
-    gravity: float = -9.81
+GRAVITY = -9.81  # m/s^2
 
 
-def configure(client: BulletClient, settings: PhysicsSettings) -> None:
+def configure(client: BulletClient, settings: SimConfig) -> None:
     """Apply ``settings`` to an open client (also after ``resetSimulation``)."""
-    client.setGravity(0.0, 0.0, settings.gravity)
+    client.setGravity(0.0, 0.0, GRAVITY)
     client.setPhysicsEngineParameter(
         fixedTimeStep=settings.time_step,
         numSolverIterations=settings.solver_iterations,
@@ -40,7 +31,7 @@ def configure(client: BulletClient, settings: PhysicsSettings) -> None:
 
 
 @contextlib.contextmanager
-def physics_client(settings: PhysicsSettings) -> Iterator[BulletClient]:
+def physics_client(settings: SimConfig) -> Iterator[BulletClient]:
     """A headless (DIRECT) client, configured, and always disconnected on exit."""
     client = BulletClient(connection_mode=pybullet.DIRECT)
     try:

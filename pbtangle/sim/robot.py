@@ -10,6 +10,7 @@ the physics with the arm and plate motors doing the work.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,6 +24,7 @@ from pbtangle.sim.world import World
 ARM_JOINTS = tuple(f"right_j{i}" for i in range(7))
 PLATE_JOINTS = ("left_plate_joint", "right_plate_joint")
 TOOL_LINK = "tool_tip"
+STALL_TRAVEL = 5e-5  # m of aperture change over the stall window below which the servo has stalled
 IK_TOLERANCE = 2e-4  # m: IK solutions are refined until the tool point is this close
 
 
@@ -76,6 +78,10 @@ class Robot:
         self.arm = [names[n] for n in ARM_JOINTS]
         self.plate_joints = [names[n] for n in PLATE_JOINTS]
         self.tool = links[TOOL_LINK]
+        self.plate_axes = [np.array(self.client.getJointInfo(self.body, j)[13]) for j in self.plate_joints]
+        self.squeezing = False
+        self.held_items: frozenset[int] = frozenset()
+        self.halted_at = math.nan
         self.arm_lower = np.array([self.client.getJointInfo(self.body, j)[8] for j in self.arm])
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
@@ -181,11 +187,15 @@ class Robot:
             forces=[per_plate, per_plate],
         )
 
-    def move_vertical(self, z: float, speed: float, after=None) -> None:
+    def move_vertical(self, z: float, speed: float, after=None, stop_force: float | None = None) -> bool:
         """Straight-line tool motion to height ``z`` at ``speed``, stepped in the physics.
 
         Joint targets come from IK at 2 mm waypoints, interpolated per step, so the
-        tool follows the vertical line without an IK call in every step.
+        tool follows the vertical line without an IK call in every step.  With
+        ``stop_force`` the move is guarded, as a real arm's insertion is: it halts
+        where the plates meet that much resistance (tangles that stop the plates
+        entering the pile, SPEC 3), and ``halted_at`` records the tool height there.
+        Returns whether the full move was made.
         """
         start, _ = self.tool_pose()
         distance = abs(z - start[2])
@@ -200,10 +210,21 @@ class Robot:
         for k in range(1, steps + 1):
             s = k / steps
             q = np.array([np.interp(s, fractions, path[:, i]) for i in range(7)])
-            qdot = (q - self.q) / self.world.time_step
+            self._command_arm(q, (q - self.q) / self.world.time_step)
             self.q = q
-            self._command_arm(q, qdot)
-            self.world.step(1, after=after)
+            self.step(1, after=after)
+            if stop_force is not None and self.plate_vertical_force() > stop_force:
+                self.halted_at = self.tool_pose()[0][2]
+                self.q = np.array([self.client.getJointState(self.body, j)[0] for j in self.arm])
+                self._command_arm(self.q, np.zeros(7))
+                return False
+        return True
+
+    def plate_vertical_force(self) -> float:
+        """Upward contact force on both plates (N): what resists pushing them down."""
+        _, rotation = self.tool_pose()
+        down = rotation[:, 2]
+        return float(sum(-cp[9] * np.dot(cp[7], down) for cp in self.plate_contacts()))
 
     def plate_contacts(self):
         """Contact points on the two plates (pybullet tuples)."""
@@ -219,25 +240,56 @@ class Robot:
         )
 
     def drive_plates(self, half_aperture: float, speed: float, force: float) -> None:
-        """Servo command: move both plates toward ``half_aperture`` at ``speed``, pushing with at most ``force`` each."""
+        """Position command: move both plates toward ``half_aperture`` at ``speed``, with at most ``force`` each."""
+        self.squeezing = False
         for j in self.plate_joints:
             self.client.setJointMotorControl2(
                 self.body, j, self.client.POSITION_CONTROL, targetPosition=half_aperture, force=force, maxVelocity=speed
             )
 
-    def close(self, after=None, stall_time: float = 0.03, max_time: float = 1.0) -> None:
-        """Close like the hobby servo: at its speed until the plates stall on what they hold.
+    def _servo_tick(self) -> None:
+        """One step of the closing servo (called before every physics step while squeezing).
 
-        The plates keep squeezing with the servo's force afterwards (the command stays
-        in force), as the real servo holds its stall torque while the arm lifts.
+        A plate moving freely is driven at the servo's speed.  A plate that touches
+        an item and has slowed below that speed is stalled: its motor lets go and the
+        servo's stall force is applied to it as an external force, which the solver
+        meets in full within one step.  A force-limited joint motor cannot do this:
+        its impulse grows only iteration by iteration, so it either under-delivers or
+        overshoots into the wire (PHYSICS-NOTES.md).
         """
-        self.drive_plates(0.0, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
-        still = 0
+        force = 0.5 * self.gripper.squeeze_force
+        speed = self.gripper.plate_speed
+        _, rotation = self.tool_pose()
+        for j, axis in zip(self.plate_joints, self.plate_axes):
+            closing_speed = -self.client.getJointState(self.body, j)[1]
+            touching = any(cp[2] in self.held_items for cp in self.client.getContactPoints(bodyA=self.body, linkIndexA=j))
+            if touching and closing_speed < speed:
+                self.client.setJointMotorControl2(self.body, j, self.client.VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
+                where = self.client.getLinkState(self.body, j, computeForwardKinematics=True)[0]
+                direction = -(rotation @ axis)
+                self.client.applyExternalForce(self.body, j, (force * direction).tolist(), where, self.client.WORLD_FRAME)
+            else:
+                self.client.setJointMotorControl2(self.body, j, self.client.VELOCITY_CONTROL, targetVelocity=-speed, force=force)
+
+    def step(self, steps: int, after=None) -> None:
+        """Advance the world with the robot's controllers running (the servo while squeezing)."""
+        self.world.step(steps, before=self._servo_tick if self.squeezing else None, after=after)
+
+    def close(self, items, after=None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
+        """Close like the hobby servo: at its speed until the plates stall on the ``items`` they hold.
+
+        The plates have stalled when the aperture has changed by less than 0.05 mm over
+        ``stall_time``.  The servo keeps squeezing afterwards, through the lift, as the
+        real servo holds its stall torque; :meth:`open_to` ends it.
+        """
+        self.squeezing = True
+        self.held_items = frozenset(items)
+        window = self.world.steps_for(stall_time)
+        history = deque([self.aperture()], maxlen=window + 1)
         for _ in range(self.world.steps_for(max_time)):
-            self.world.step(1, after=after)
-            moving = any(abs(self.client.getJointState(self.body, j)[1]) > 0.02 * self.gripper.plate_speed for j in self.plate_joints)
-            still = 0 if moving else still + 1
-            if still * self.world.time_step >= stall_time:
+            self.step(1, after=after)
+            history.append(self.aperture())
+            if len(history) > window and abs(history[0] - history[-1]) < STALL_TRAVEL:
                 return
 
     def open_to(self, aperture: float, after=None) -> None:
@@ -245,4 +297,4 @@ class Robot:
         target = 0.5 * min(aperture, self.plates.max_aperture)
         distance = max(0.0, target - 0.5 * self.aperture())
         self.drive_plates(target, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
-        self.world.step(self.world.steps_for(distance / self.gripper.plate_speed + 0.02), after=after)
+        self.step(self.world.steps_for(distance / self.gripper.plate_speed + 0.02), after=after)

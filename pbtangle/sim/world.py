@@ -7,10 +7,13 @@ compares the two to measure overhead).
 
 from __future__ import annotations
 
+import contextlib
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 from pybullet_utils.bullet_client import BulletClient
+
+from pbtangle.config import Refinement, SimConfig
 
 StepHook = Callable[[], None]
 
@@ -18,9 +21,10 @@ StepHook = Callable[[], None]
 class World:
     """A configured client plus the count of simulated and physics wall time."""
 
-    def __init__(self, client: BulletClient, time_step: float):
+    def __init__(self, client: BulletClient, settings: SimConfig):
         self.client = client
-        self.time_step = time_step
+        self.settings = settings
+        self.time_step = settings.time_step
         self.sim_time = 0.0
         self.physics_wall = 0.0
 
@@ -35,6 +39,24 @@ class World:
             self.sim_time += self.time_step
             if after is not None:
                 after()
+
+    @contextlib.contextmanager
+    def refined(self, settings: Refinement) -> Iterator[None]:
+        """Finer steps, more solver iterations and stiffer contact ERP for a while (the grip)."""
+        coarse = self.time_step
+        self.time_step = coarse / settings.substeps
+        self.client.setPhysicsEngineParameter(
+            fixedTimeStep=self.time_step, numSolverIterations=settings.solver_iterations, contactERP=settings.contact_erp
+        )
+        try:
+            yield
+        finally:
+            self.time_step = coarse
+            self.client.setPhysicsEngineParameter(
+                fixedTimeStep=coarse,
+                numSolverIterations=self.settings.solver_iterations,
+                contactERP=self.settings.contact_erp,
+            )
 
     def steps_for(self, duration: float) -> int:
         """Whole steps covering ``duration`` seconds (at least one)."""

@@ -8,7 +8,7 @@ import pytest
 from pbtangle.config import SceneConfig, SimConfig
 from pbtangle.materials.pile import Pile, pour, wave_grid
 from pbtangle.materials.staples import StapleMaterial
-from pbtangle.sim.client import PhysicsSettings, physics_client
+from pbtangle.sim.client import physics_client
 from pbtangle.sim.scene import build_scene, container_for
 from pbtangle.sim.world import World
 
@@ -25,8 +25,8 @@ def worst_overlap(client, bodies) -> float:
 
 @pytest.fixture(scope="module")
 def poured():
-    with physics_client(PhysicsSettings()) as client:
-        world = World(client, SIM.time_step)
+    with physics_client(SimConfig()) as client:
+        world = World(client, SimConfig())
         scene = build_scene(client, SCENE)
         pile = pour(world, scene.container, STAPLES, SIM, np.random.default_rng(3))
         yield world, scene, pile
@@ -68,8 +68,8 @@ def test_rebuilt_pile_replays_identically(poured):
     snapshot = pile.snapshot()
     finals = []
     for _ in range(2):
-        with physics_client(PhysicsSettings()) as client:
-            fresh_world = World(client, SIM.time_step)
+        with physics_client(SimConfig()) as client:
+            fresh_world = World(client, SimConfig())
             fresh_scene = build_scene(client, SCENE)
             rebuilt = Pile.rebuild(fresh_world, fresh_scene.container, STAPLES, snapshot)
             assert np.allclose(rebuilt.positions(), snapshot.positions)

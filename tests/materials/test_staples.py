@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from pbtangle.materials.staples import StapleMaterial
-from pbtangle.sim.client import PhysicsSettings, physics_client
+from pbtangle.config import SimConfig
+from pbtangle.sim.client import physics_client
 
 
 @pytest.mark.parametrize("length", [6.0, 8.0, 10.0, 12.0])
@@ -37,7 +38,7 @@ def test_created_bodies_carry_the_mass_inertia_and_pose():
     staple = StapleMaterial()
     positions = np.array([[0.0, 0.0, 0.1], [0.05, 0.0, 0.1]])
     orientations = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.7071068, 0.7071068]])
-    with physics_client(PhysicsSettings()) as client:
+    with physics_client(SimConfig()) as client:
         bodies = staple.create_items(client, positions, orientations)
         assert len(bodies) == 2
         for body, position, orientation in zip(bodies, positions, orientations):

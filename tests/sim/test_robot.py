@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 
 from pbtangle.config import GripperConfig, RobotConfig
-from pbtangle.sim.client import PhysicsSettings, physics_client
+from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import PlateGeometry, Robot
 from pbtangle.sim.world import World
 
 
 @pytest.fixture(scope="module")
 def robot():
-    with physics_client(PhysicsSettings()) as client:
-        yield Robot(World(client, 1e-3), RobotConfig(name="sawyer_actobotics"), GripperConfig())
+    with physics_client(SimConfig()) as client:
+        yield Robot(World(client, SimConfig()), RobotConfig(name="sawyer_actobotics"), GripperConfig())
 
 
 def test_plate_geometry_comes_from_the_urdf():
