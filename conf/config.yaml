@@ -31,4 +31,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [trials, seed]
+        exclude_keys: [trials, seed, pile_cache, save_maps]

@@ -161,7 +161,7 @@ def run_pick(
         robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=monitor)
         robot.step(world.steps_for(cfg.robot.hold_time), after=monitor)
         lifted = lifted_items(robot, pile, pile_top)
-    force = float(np.mean(robot.plate_normal_force()))
+        force = float(np.mean(robot.plate_normal_force()))  # inside: the engine reports impulse / current step
     index = {b: i for i, b in enumerate(pile.bodies)}
     true_mass = float(sum(pile.masses[index[b]] for b in lifted.bodies))
     speeds = pile.speeds()

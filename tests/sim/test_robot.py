@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pbtangle.config import GripperConfig, RobotConfig
+from pbtangle.config import GripperConfig, RobotConfig, SimConfig
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import PlateGeometry, Robot
 from pbtangle.sim.world import World
