@@ -47,7 +47,6 @@ class Stage:
     world: World
     scene: Scene
     robot: Robot
-    pile: Pile | None = None
 
 
 @contextlib.contextmanager

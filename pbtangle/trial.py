@@ -208,9 +208,3 @@ def run_pick(
         **plan_row,
     )
 
-
-def release(robot: Robot, pile: Pile, cfg: RunConfig) -> None:
-    """Open the plates over the container so that what was lifted falls back in (SPEC 5, E3)."""
-    robot.open_to(robot.plates.max_aperture)
-    pile.settle(cfg.sim)
-

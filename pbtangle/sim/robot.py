@@ -86,7 +86,6 @@ class Robot:
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
         self.q = np.array(cfg.neutral, dtype=float)
-        self.half_aperture = 0.5 * self.plates.max_aperture
         self.reset(self.q, self.plates.max_aperture)
 
     # --- kinematics -------------------------------------------------------------------
@@ -138,12 +137,11 @@ class Robot:
     def reset(self, q: np.ndarray, aperture: float) -> None:
         """Place the arm and plates kinematically (a free-space move) and hold them there."""
         self.q = np.asarray(q, dtype=float)
-        self.half_aperture = 0.5 * aperture
         self._set_arm(self.q)
         for j in self.plate_joints:
-            self.client.resetJointState(self.body, j, self.half_aperture, 0.0)
+            self.client.resetJointState(self.body, j, 0.5 * aperture, 0.0)
         self._command_arm(self.q, np.zeros(7))
-        self.hold_plates(self.half_aperture)
+        self.drive_plates(0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
 
     def move_above(self, x: float, y: float, z: float, yaw: float, aperture: float) -> None:
         """Free-space move: tool point to (x, y, z), pointing down at ``yaw``, plates set to ``aperture``.
@@ -174,17 +172,6 @@ class Robot:
             forces=self.arm_effort,
             positionGains=[0.3] * 7,
             velocityGains=[1.0] * 7,
-        )
-
-    def hold_plates(self, half_aperture: float, force: float | None = None) -> None:
-        """Position-hold both plates at ``half_aperture`` with the servo's force per plate."""
-        per_plate = 0.5 * self.gripper.squeeze_force if force is None else force
-        self.client.setJointMotorControlArray(
-            self.body,
-            self.plate_joints,
-            self.client.POSITION_CONTROL,
-            targetPositions=[half_aperture, half_aperture],
-            forces=[per_plate, per_plate],
         )
 
     def move_vertical(self, z: float, speed: float, after=None, stop_force: float | None = None) -> bool:

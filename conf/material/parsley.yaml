@@ -1,0 +1,30 @@
+# Flat-leaf parsley (SPEC 3, E7): a stem with leaflets (blade protrusions).
+# Natural variation: each quantity with an sd is a normal truncated at mean +- 2 sd, so a
+# HARDWARE.md range reads as mean +- 2 sd.  Lengths in mm, masses in g, EI in N mm^2.
+_target_: pbtangle.materials.herbs.HerbMaterial
+name: parsley
+pile_mass: 60.0              # g, EST: SPEC gives none; 3x the largest target mass (20 g, E7)
+strand_mass: 2.0             # g, HARDWARE.md EST stem with leaves 1-3 g
+strand_mass_sd: 0.5          # g, from the same range (+- 2 sd)
+stem_length: 175.0           # mm, HARDWARE.md EST stem 10-25 cm
+stem_length_sd: 37.5         # mm, from the same range
+stem_radius: 1.25            # mm, EST: as wild rocket (HARDWARE.md 2-3 mm)
+stem_links: 14               # EST: 7-18 mm capsules; 13 stem links + up to 13 leaflets = 26 links
+protrusions: 9               # leaflets per stem, EST (about 3 leaves of 3 leaflets)
+protrusions_sd: 2.0          # EST
+protrusion_length: 35.0      # mm, mean PL, HARDWARE.md EST leaflets 2-5 cm
+protrusion_length_sd: 7.5    # mm, from the same range
+protrusion_length_min: 20.0  # mm, from the same range
+protrusion_angle: 45.0       # deg from the stem towards its tip, EST
+leaf_shape: blade
+protrusion_width: 15.0       # mm along the stem, EST
+protrusion_thickness: 0.5    # mm, EST: real blades are ~0.3 mm; thicker for robust contact at 1 ms steps
+stem_stiffness: 38.0         # N mm^2, EST: as wild rocket
+protrusion_stiffness: 1.6    # N mm^2, EST: leaf E ~ 10 MPa x I(15 x 0.5 mm blade) = 0.16 mm^4
+joint_give: 6.0              # deg, EST: as plastic_herb
+joint_spring_back: 0.05      # per step, EST: as plastic_herb
+joint_damping: 0.1           # per step, EST: as plastic_herb
+friction: 0.6                # fresh leaf, HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
+identical_strands: false     # natural variation (SPEC 3)
+seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
+bulk_packing: 0.06           # EST: only for the fit-in-box check

@@ -1,0 +1,30 @@
+# Plastic herb with protrusions (SPEC 3, E1/E4-E6): many protrusions of varied length
+# branching off a central stem.  Lengths in mm, masses in g, stiffness EI in N mm^2.
+# EST: no public figure; a starting value to calibrate (SPEC 6: against E1 only).
+_target_: pbtangle.materials.herbs.HerbMaterial
+name: plastic_herb
+pile_mass: 30.0              # g (SPEC 5, E1/E4)
+strand_mass: 1.08            # g per strand (SPEC 3)
+strand_mass_sd: 0.0          # strands of one kind are identical (SPEC 3)
+stem_length: 120.0           # mm, EST (fits the 13.5 cm width of the E1 box)
+stem_length_sd: 0.0          # identical strands (SPEC 3)
+stem_radius: 1.1             # mm, EST: 2.2 mm stems (PHYSICS-NOTES prototype)
+stem_links: 12               # EST: 10 mm capsules; 11 stem + 16 protrusion links = 27 (prototype: ~27 per strand)
+protrusions: 16              # per strand, EST ("many", SPEC 3)
+protrusions_sd: 0.0          # identical strands
+protrusion_length: 15.0      # mm, mean PL, EST ("varied length", SPEC 3)
+protrusion_length_sd: 6.0    # mm, EST: lengths vary along a strand (drawn once, shared by all strands)
+protrusion_length_min: 5.0   # mm, EST
+protrusion_angle: 45.0       # deg from the stem towards its tip, EST
+leaf_shape: capsule          # branchlets (SPEC 3: protrusions branching off)
+protrusion_width: 1.2        # mm, EST: branchlet diameter
+protrusion_thickness: 1.2    # mm, EST: = diameter; stem and branchlets then share one density (1.57 vs bare 1.61 g/cm^3)
+stem_stiffness: 30.0         # N mm^2, EST: soft PVC E ~ 25 MPa x I(2.2 mm rod) = 1.15 mm^4
+protrusion_stiffness: 5.0    # N mm^2, EST: E ~ 50 MPa x I(1.2 mm rod) = 0.10 mm^4
+joint_give: 6.0              # deg, EST: a joint holds up to the moment EI x 6 deg / spacing, then gives
+joint_spring_back: 0.05      # per 1 ms step (20 ms to spring back), EST; stable (issue measurement)
+joint_damping: 0.1           # per step, EST; stable (issue measurement)
+friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
+identical_strands: true      # SPEC 3
+seed: 0                      # fixed: the product's protrusion pattern, not a batch
+bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check

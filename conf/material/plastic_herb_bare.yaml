@@ -1,0 +1,21 @@
+# Plastic herb without protrusions (SPEC 3, E1): the same stem as plastic_herb.
+# Lengths in mm, masses in g, stiffness EI in N mm^2.  EST: a starting value to calibrate.
+_target_: pbtangle.materials.herbs.HerbMaterial
+name: plastic_herb_bare
+pile_mass: 30.0              # g (SPEC 5, E1)
+strand_mass: 0.68            # g per strand (SPEC 3)
+strand_mass_sd: 0.0          # strands of one kind are identical (SPEC 3)
+stem_length: 120.0           # mm, EST: as plastic_herb
+stem_length_sd: 0.0
+stem_radius: 1.1             # mm, EST: as plastic_herb (2.2 mm stems, PHYSICS-NOTES prototype)
+stem_links: 12               # EST: as plastic_herb; 11 links per strand
+protrusions: 0               # SPEC 3: no protrusions
+protrusions_sd: 0.0
+stem_stiffness: 30.0         # N mm^2, EST: as plastic_herb
+joint_give: 6.0              # deg, EST: as plastic_herb
+joint_spring_back: 0.05      # per step, EST: as plastic_herb
+joint_damping: 0.1           # per step, EST: as plastic_herb
+friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
+identical_strands: true      # SPEC 3
+seed: 0
+bulk_packing: 0.03           # EST: only for the fit-in-box check

@@ -1,0 +1,30 @@
+# Wild rocket (SPEC 3, E6): a leaf is a midrib (the stem) with lobes (blade protrusions).
+# Natural variation: each quantity with an sd is a normal truncated at mean +- 2 sd, so a
+# HARDWARE.md range reads as mean +- 2 sd.  Lengths in mm, masses in g, EI in N mm^2.
+_target_: pbtangle.materials.herbs.HerbMaterial
+name: wild_rocket
+pile_mass: 60.0              # g, EST: SPEC gives none; 3x the largest target mass (20 g, E6)
+strand_mass: 0.5             # g, HARDWARE.md EST leaf 0.2-0.8 g
+strand_mass_sd: 0.15         # g, from the same range (+- 2 sd)
+stem_length: 85.0            # mm, HARDWARE.md EST leaf 5-12 cm long
+stem_length_sd: 17.5         # mm, from the same range
+stem_radius: 1.25            # mm, HARDWARE.md EST stem 2-3 mm thick
+stem_links: 8                # EST: 6-15 mm capsules; 7 stem links + up to 10 lobes = 17 links
+protrusions: 7               # lobes per leaf, EST
+protrusions_sd: 1.5          # EST
+protrusion_length: 10.0      # mm, mean PL, from HARDWARE.md leaf 1-3 cm wide (lobes 5-15 mm each side)
+protrusion_length_sd: 2.5    # mm, from the same range
+protrusion_length_min: 5.0   # mm, from the same range
+protrusion_angle: 60.0       # deg from the midrib towards the tip, EST
+leaf_shape: blade
+protrusion_width: 6.0        # mm along the midrib, EST
+protrusion_thickness: 0.5    # mm, EST: real blades are ~0.3 mm; thicker for robust contact at 1 ms steps
+stem_stiffness: 38.0         # N mm^2, EST: fresh stem E ~ 20 MPa x I(2.5 mm rod) = 1.9 mm^4
+protrusion_stiffness: 0.6    # N mm^2, EST: leaf E ~ 10 MPa x I(6 x 0.5 mm blade) = 0.06 mm^4
+joint_give: 6.0              # deg, EST: as plastic_herb
+joint_spring_back: 0.05      # per step, EST: as plastic_herb
+joint_damping: 0.1           # per step, EST: as plastic_herb
+friction: 0.6                # fresh leaf, HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
+identical_strands: false     # natural variation (SPEC 3)
+seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
+bulk_packing: 0.06           # EST: a 100 g bag of rocket fills ~2 L; only for the fit-in-box check

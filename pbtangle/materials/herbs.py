@@ -1,0 +1,391 @@
+"""Herbs and salads as link chains: a stem of capsules with protrusions (leaves) on it.
+
+Each strand is one PyBullet multibody.  The base is the middle stem capsule (so the
+base pose stands for the strand and the two half-chains stay short); the stem links
+hang off it in both directions, one revolute joint per node with the axes alternating
+between the two directions across the stem, and every protrusion hangs off the stem
+link it grows from, on a revolute joint that folds it towards or away from the stem.
+
+Joints are position motors towards the rest (straight) shape: below its force limit a
+joint holds its shape and springs back, above it the joint gives -- a rigid-plastic
+stand-in for an elastic beam.  The limit is the moment an elastic beam of flexural
+rigidity EI reaches at the bend ``joint_give``: EI * give / (distance between joints
+about the same axis).  PHYSICS-NOTES.md: joints without motors explode, spherical
+joints are slow and unstable, and maximal coordinates do not work for herbs.  The
+measurement behind alternating axes (against two axes per node) is in the issue.
+
+Natural variation: strand ``i`` is drawn from ``numpy.random.default_rng([seed, i])``
+(strand 0 for every strand when ``identical_strands``), so the same config gives the
+same strands in any order and in any world.  A world records which strands it holds
+(body user data), so the n-th strand created in a world is always strand n: a pile
+poured in waves and the same pile rebuilt from a snapshot get the same strands, and
+``item_masses(count)`` lists their real masses.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from pybullet_utils.bullet_client import BulletClient
+
+from pbtangle.config import MM, require
+
+MAX_LINKS = 127  # PyBullet multibody limit (MAX_DEGREE_OF_FREEDOM 128)
+GOLDEN_ANGLE = math.pi * (3 - math.sqrt(5))  # azimuth step between successive protrusions
+STRAND_KEY = "pbtangle.herb_strand"  # body user data: this body is a strand of a herb pile
+TRUNCATE_SD = 2.0  # natural variation is a normal truncated at mean +- 2 sd (HARDWARE.md ranges read as +- 2 sd)
+LEAF_SHAPES = ("capsule", "blade")
+
+
+@dataclass(frozen=True)
+class Strand:
+    """One strand as drawn: stem length (m), protrusion lengths (m, root to tip) and mass (kg)."""
+
+    stem_length: float
+    protrusion_lengths: np.ndarray
+    mass: float
+
+
+@dataclass(frozen=True)
+class Link:
+    """One link of a strand's multibody, in the units and frames ``createMultiBody`` takes."""
+
+    parent: int  # PyBullet link index of the parent (-1: the base)
+    position: tuple[float, float, float]  # joint position in the parent's link frame
+    orientation: tuple[float, float, float, float]  # of the link frame in the parent's (xyzw)
+    axis: tuple[float, float, float]  # revolute axis in the link frame
+    shape: str  # "stem", "capsule" or "blade"
+    length: float  # m, overall, along the link's z
+    centre: float  # m, z of the shape's (and mass's) centre in the link frame
+    volume: float  # m^3, for the mass split
+    stiffness: float  # N m, the motor's force limit
+    beside: tuple[int, ...] = ()  # link indices it must not collide with (they touch at rest)
+
+
+def truncated_normal(rng: np.random.Generator, mean: float, sd: float, size: int | None = None, low: float = -math.inf):
+    """Normal draws kept within mean +- TRUNCATE_SD sd and above ``low`` (redrawn until they are)."""
+    lo, hi = max(low, mean - TRUNCATE_SD * sd), mean + TRUNCATE_SD * sd
+    count = 1 if size is None else size
+    if sd == 0:
+        values = np.full(count, max(mean, lo))
+    else:
+        values = rng.normal(mean, sd, count)
+        while np.any(bad := (values < lo) | (values > hi)):
+            values[bad] = rng.normal(mean, sd, int(bad.sum()))
+    return float(values[0]) if size is None else values
+
+
+def capsule_volume(radius: float, length: float) -> float:
+    """m^3 of a capsule of overall ``length`` (caps included)."""
+    return math.pi * radius**2 * (length - 2 * radius) + 4 / 3 * math.pi * radius**3
+
+
+def rotation_z_then_y(azimuth: float, tilt: float) -> np.ndarray:
+    """Rz(azimuth) Ry(tilt): takes z to the protrusion direction and y to the stem's tangent."""
+    ca, sa, ct, st = math.cos(azimuth), math.sin(azimuth), math.cos(tilt), math.sin(tilt)
+    rz = np.array([[ca, -sa, 0], [sa, ca, 0], [0, 0, 1]])
+    ry = np.array([[ct, 0, st], [0, 1, 0], [-st, 0, ct]])
+    return rz @ ry
+
+
+def quaternion(matrix: np.ndarray) -> tuple[float, float, float, float]:
+    """xyzw quaternion of a proper rotation matrix (w > 0 branch suffices: tilt < 90 degrees)."""
+    w = math.sqrt(max(0.0, 1 + np.trace(matrix))) / 2
+    x = (matrix[2, 1] - matrix[1, 2]) / (4 * w)
+    y = (matrix[0, 2] - matrix[2, 0]) / (4 * w)
+    z = (matrix[1, 0] - matrix[0, 1]) / (4 * w)
+    return (x, y, z, w)
+
+
+@dataclass
+class HerbMaterial:
+    """A pile of herb strands (SPEC 3); lengths in mm, masses in g, stiffness in N mm^2."""
+
+    name: str = "plastic_herb"
+    pile_mass: float = 30.0  # g
+    strand_mass: float = 1.08  # g, mean per strand
+    strand_mass_sd: float = 0.0  # g
+    stem_length: float = 120.0  # mm, mean
+    stem_length_sd: float = 0.0  # mm
+    stem_radius: float = 1.1  # mm
+    stem_links: int = 12  # capsules per stem
+    protrusions: float = 16.0  # mean count per strand
+    protrusions_sd: float = 0.0
+    protrusion_length: float = 15.0  # mm, mean PL l (root at the stem surface to tip)
+    protrusion_length_sd: float = 0.0  # mm
+    protrusion_length_min: float = 5.0  # mm
+    protrusion_angle: float = 45.0  # deg between a protrusion and the stem, towards the stem's +z end
+    leaf_shape: str = "capsule"  # capsule (a branchlet) or blade (a thin box)
+    protrusion_width: float = 1.2  # mm: blade width along the stem; a capsule's diameter
+    protrusion_thickness: float = 1.2  # mm: blade thickness; a capsule's diameter
+    stem_stiffness: float = 30.0  # N mm^2, flexural rigidity EI of the stem
+    protrusion_stiffness: float = 5.0  # N mm^2, EI of a protrusion
+    joint_give: float = 6.0  # deg: the bend at which a joint's motor reaches its force limit
+    joint_spring_back: float = 0.05  # fraction of a joint's bend undone per step (motor position gain)
+    joint_damping: float = 0.1  # fraction of a joint's velocity removed per step (motor velocity gain)
+    friction: float = 0.4
+    identical_strands: bool = True  # plastic herbs: every strand is strand 0
+    seed: int = 0  # natural variation of the strands
+    bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check
+
+    def __post_init__(self) -> None:
+        require(self.pile_mass > 0, "material.pile_mass", f"{self.pile_mass} g must be positive")
+        require(self.strand_mass > 0, "material.strand_mass", f"{self.strand_mass} g must be positive")
+        require(
+            0 <= self.strand_mass_sd < self.strand_mass / TRUNCATE_SD,
+            "material.strand_mass_sd",
+            f"{self.strand_mass_sd} g must lie in [0, strand_mass / {TRUNCATE_SD:g}) so that every strand has mass",
+        )
+        require(self.stem_radius > 0, "material.stem_radius", "must be positive")
+        require(self.stem_links >= 1, "material.stem_links", f"{self.stem_links} must be at least 1")
+        require(0 <= self.stem_length_sd, "material.stem_length_sd", "must not be negative")
+        shortest = self.stem_length - TRUNCATE_SD * self.stem_length_sd
+        require(
+            shortest / self.stem_links > 2 * self.stem_radius,
+            "material.stem_links",
+            f"{self.stem_links} capsules on a {shortest:g} mm stem are shorter than their diameter "
+            f"{2 * self.stem_radius:g} mm",
+        )
+        require(self.protrusions >= 0 and self.protrusions_sd >= 0, "material.protrusions", "counts must not be negative")
+        require(self.leaf_shape in LEAF_SHAPES, "material.leaf_shape", f"{self.leaf_shape!r} is not one of {LEAF_SHAPES}")
+        require(
+            self.protrusion_width > 0 and self.protrusion_thickness > 0,
+            "material.protrusion_thickness",
+            "protrusion width and thickness must be positive",
+        )
+        require(
+            self.protrusion_length_min > self.protrusion_thickness,
+            "material.protrusion_length_min",
+            f"{self.protrusion_length_min} mm must exceed the protrusion thickness {self.protrusion_thickness} mm",
+        )
+        require(self.protrusion_length >= self.protrusion_length_min, "material.protrusion_length", "is below its minimum")
+        require(self.protrusion_length_sd >= 0, "material.protrusion_length_sd", "must not be negative")
+        require(0 < self.protrusion_angle < 90, "material.protrusion_angle", f"{self.protrusion_angle} deg must be in (0, 90)")
+        links = self.stem_links - 1 + self.max_protrusions
+        require(
+            self.stem_links - 1 <= MAX_LINKS,
+            "material.stem_links",
+            f"{self.stem_links} stem links need {self.stem_links - 1} joints; a PyBullet multibody holds at most {MAX_LINKS} links",
+        )
+        require(
+            links <= MAX_LINKS,
+            "material.protrusions",
+            f"up to {self.max_protrusions} protrusions on {self.stem_links} stem links make {links} links; "
+            f"a PyBullet multibody holds at most {MAX_LINKS}",
+        )
+        require(
+            self.max_protrusions == 0 or shortest / self.max_protrusions >= self.protrusion_width / 2,
+            "material.protrusions",
+            f"{self.max_protrusions} protrusions of width {self.protrusion_width} mm do not fit along a {shortest:g} mm stem",
+        )
+        require(self.stem_stiffness > 0 and self.protrusion_stiffness > 0, "material.stem_stiffness", "stiffness must be positive")
+        require(self.joint_give > 0, "material.joint_give", "must be positive")
+        require(0 < self.joint_spring_back <= 1, "material.joint_spring_back", "must be in (0, 1]")
+        require(0 <= self.joint_damping <= 1, "material.joint_damping", "must be in [0, 1]")
+        require(self.friction >= 0, "material.friction", "must not be negative")
+        require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
+
+    # --- the strands ------------------------------------------------------------------
+
+    @property
+    def max_protrusions(self) -> int:
+        """The most protrusions any strand can draw."""
+        return int(round(self.protrusions + TRUNCATE_SD * self.protrusions_sd))
+
+    def strand(self, index: int) -> Strand:
+        """Strand ``index`` of this material: the same for the same config, whatever else was drawn."""
+        rng = np.random.default_rng([self.seed, 0 if self.identical_strands else index])
+        stem = truncated_normal(rng, self.stem_length, self.stem_length_sd)
+        count = int(round(truncated_normal(rng, self.protrusions, self.protrusions_sd, low=0.0)))
+        mass = truncated_normal(rng, self.strand_mass, self.strand_mass_sd)
+        lengths = truncated_normal(rng, self.protrusion_length, self.protrusion_length_sd, count, low=self.protrusion_length_min)
+        return Strand(stem * MM, lengths * MM, mass * 1e-3)
+
+    @cached_property
+    def _pile_strands(self) -> list[Strand]:
+        """The pile's strands: the first ones whose total mass comes closest to the pile mass."""
+        target, strands, total = self.pile_mass * 1e-3, [], 0.0
+        while total < target:
+            strands.append(self.strand(len(strands)))
+            total += strands[-1].mass
+        if len(strands) > 1 and total - target > target - (total - strands[-1].mass):
+            strands.pop()
+        return strands
+
+    def item_count(self) -> int:
+        return len(self._pile_strands)
+
+    def item_masses(self, count: int) -> np.ndarray:
+        """kg of strands 0 .. count - 1, the strands ``create_items`` builds in a fresh world."""
+        return np.array([self.strand(i).mass for i in range(count)])
+
+    def bulk_volume(self) -> float:
+        """m^3 the loose pile occupies."""
+        solid = sum(part.volume for strand in self._pile_strands for part in self.parts(strand))
+        return solid / self.bulk_packing
+
+    @property
+    def size(self) -> float:
+        """m: diameter of the sphere about the strand's origin that holds any strand of the pile."""
+        return 2 * max(self._reach(s) for s in self._pile_strands)
+
+    @property
+    def thinnest_feature(self) -> float:
+        """m: the thinner of stem and protrusions, the scale of an acceptable overlap."""
+        stem = 2 * self.stem_radius
+        return (min(stem, self.protrusion_thickness) if self.protrusions > 0 else stem) * MM
+
+    @property
+    def protrusion_length_mm(self) -> float:
+        """The material's mean PL (SPEC 1); 0 for a bare stem."""
+        return self.protrusion_length if self.protrusions > 0 else 0.0
+
+    @property
+    def discard_empty(self) -> bool:
+        """SPEC 3 discards empty picks for staples only."""
+        return False
+
+    # --- geometry ---------------------------------------------------------------------
+
+    def _joint_stiffness(self, rigidity: float, spacing: float) -> float:
+        """N m force limit of a joint standing for ``spacing`` m of beam with EI ``rigidity`` N mm^2."""
+        return rigidity * 1e-6 * math.radians(self.joint_give) / spacing
+
+    def _roots(self, strand: Strand, low: float) -> list[tuple[float, float, float]]:
+        """(z in the base frame, azimuth, length) of each protrusion: evenly along the stem, a golden angle apart."""
+        count = len(strand.protrusion_lengths)
+        return [
+            (low + (j + 0.5) * strand.stem_length / count, j * GOLDEN_ANGLE, float(length))
+            for j, length in enumerate(strand.protrusion_lengths)
+        ]
+
+    def parts(self, strand: Strand) -> list[Link]:
+        """The base (the middle stem capsule) and then every link: upper stem, lower stem, protrusions."""
+        n, r = self.stem_links, self.stem_radius * MM
+        s = strand.stem_length / n
+        middle = (n - 1) // 2
+        low = -(middle + 0.5) * s  # the stem's lower end in the base frame
+        stem_volume = capsule_volume(r, s)
+        # Every other node bends about the same axis, so a joint stands for 2 s of stem.
+        stem_force = self._joint_stiffness(self.stem_stiffness, 2 * s if n > 2 else s)
+        axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+        parts = [Link(-1, (0.0, 0.0, 0.0), (0, 0, 0, 1), axes[0], "stem", s, 0.0, stem_volume, 0.0)]
+        link_of = {middle: -1}  # stem capsule -> its PyBullet link index (-1: the base)
+        frame_z = {middle: 0.0}  # stem capsule -> its link frame's z in the base frame
+        for k in [*range(middle + 1, n), *range(middle - 1, -1, -1)]:
+            up = k > middle
+            parent = k - 1 if up else k + 1
+            node = low + (k if up else k + 1) * s
+            parts.append(
+                Link(link_of[parent], (0.0, 0.0, node - frame_z[parent]), (0, 0, 0, 1), axes[(k - up) % 2], "stem",
+                     s, s / 2 if up else -s / 2, stem_volume, stem_force)
+            )
+            link_of[k], frame_z[k] = len(parts) - 2, node
+        tilt = math.radians(self.protrusion_angle)
+        previous = None
+        for z, azimuth, length in self._roots(strand, low):
+            k = min(n - 1, int((z - low) / s))
+            root = (r * math.cos(azimuth), r * math.sin(azimuth), z - frame_z[k])
+            # The root touches the stem links either side of its own and the protrusion before it.
+            beside = tuple(link_of[i] for i in (k - 1, k + 1) if 0 <= i < n) + (() if previous is None else (previous,))
+            parts.append(
+                Link(link_of[k], root, quaternion(rotation_z_then_y(azimuth, tilt)), (0.0, 1.0, 0.0), self.leaf_shape,
+                     length, length / 2, self._protrusion_volume(length),
+                     self._joint_stiffness(self.protrusion_stiffness, length), beside)
+            )
+            previous = len(parts) - 2
+        return parts
+
+    def _protrusion_volume(self, length: float) -> float:
+        if self.leaf_shape == "blade":
+            return length * self.protrusion_width * self.protrusion_thickness * MM**2
+        return capsule_volume(self.protrusion_thickness * MM / 2, length)
+
+    def _reach(self, strand: Strand) -> float:
+        """m from the base centre to the farthest point of the straight strand."""
+        s = strand.stem_length / self.stem_links
+        low = -((self.stem_links - 1) // 2 + 0.5) * s
+        reach = max(-low, low + strand.stem_length)
+        tilt = math.radians(self.protrusion_angle)
+        for z, _, length in self._roots(strand, low):
+            radial = self.stem_radius * MM + length * math.sin(tilt) + self.protrusion_width * MM / 2
+            reach = max(reach, math.hypot(radial, z + length * math.cos(tilt)))
+        return reach
+
+    # --- bodies -----------------------------------------------------------------------
+
+    def create_items(self, client: BulletClient, positions: np.ndarray, orientations: np.ndarray) -> list[int]:
+        """One strand multibody per row of ``positions`` (m, the base centre) and ``orientations`` (xyzw)."""
+        first = sum(
+            client.getUserDataId(client.getBodyUniqueId(i), STRAND_KEY) >= 0 for i in range(client.getNumBodies())
+        )
+        shapes: dict[tuple, tuple[int, int]] = {}
+        bodies = []
+        for offset, (position, orientation) in enumerate(zip(positions, orientations)):
+            body = self._create_strand(client, self.strand(first + offset), position, orientation, shapes)
+            client.addUserData(body, STRAND_KEY, str(first + offset))
+            bodies.append(body)
+        return bodies
+
+    def _shape(self, client: BulletClient, part: Link, shapes: dict) -> tuple[int, int]:
+        """Collision and visual shape of a part, shared between parts of the same geometry."""
+        key = (part.shape, round(part.length, 9), round(part.centre, 9))
+        if key not in shapes:
+            centre = [0.0, 0.0, part.centre]
+            if part.shape == "blade":
+                half = [self.protrusion_thickness * MM / 2, self.protrusion_width * MM / 2, part.length / 2]
+                geometry = {"shapeType": client.GEOM_BOX, "halfExtents": half}
+                visual = {"shapeType": client.GEOM_BOX, "halfExtents": half}
+            else:
+                radius = self.stem_radius * MM if part.shape == "stem" else self.protrusion_thickness * MM / 2
+                geometry = {"shapeType": client.GEOM_CAPSULE, "radius": radius, "height": part.length - 2 * radius}
+                visual = {"shapeType": client.GEOM_CAPSULE, "radius": radius, "length": part.length - 2 * radius}
+            shapes[key] = (
+                client.createCollisionShape(**geometry, collisionFramePosition=centre),
+                client.createVisualShape(**visual, visualFramePosition=centre, rgbaColor=[0.25, 0.6, 0.2, 1.0]),
+            )
+        return shapes[key]
+
+    def _create_strand(self, client: BulletClient, strand: Strand, position, orientation, shapes: dict) -> int:
+        parts = self.parts(strand)
+        density = strand.mass / sum(p.volume for p in parts)
+        base, links = parts[0], parts[1:]
+        base_shape, base_visual = self._shape(client, base, shapes)
+        link_shapes = [self._shape(client, p, shapes) for p in links]
+        body = client.createMultiBody(
+            baseMass=density * base.volume,
+            baseCollisionShapeIndex=base_shape,
+            baseVisualShapeIndex=base_visual,
+            basePosition=list(position),
+            baseOrientation=list(orientation),
+            linkMasses=[density * p.volume for p in links],
+            linkCollisionShapeIndices=[c for c, _ in link_shapes],
+            linkVisualShapeIndices=[v for _, v in link_shapes],
+            linkPositions=[list(p.position) for p in links],
+            linkOrientations=[list(p.orientation) for p in links],
+            linkInertialFramePositions=[[0.0, 0.0, p.centre] for p in links],
+            linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * len(links),
+            linkParentIndices=[p.parent + 1 for p in links],
+            linkJointTypes=[client.JOINT_REVOLUTE] * len(links),
+            linkJointAxis=[list(p.axis) for p in links],
+            flags=client.URDF_USE_SELF_COLLISION | client.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+        )
+        for link, part in enumerate(links):
+            for other in part.beside:
+                client.setCollisionFilterPair(body, body, link, other, 0)
+        for link in range(-1, len(links)):
+            client.changeDynamics(body, link, lateralFriction=self.friction)
+        # Every joint starts with a default velocity motor: replace it by the stiffness motor.
+        client.setJointMotorControlArray(
+            body,
+            list(range(len(links))),
+            client.POSITION_CONTROL,
+            targetPositions=[0.0] * len(links),
+            forces=[p.stiffness for p in links],
+            positionGains=[self.joint_spring_back] * len(links),
+            velocityGains=[self.joint_damping] * len(links),
+        )
+        return body
