@@ -38,6 +38,7 @@ from pbtangle.trial import TrialRecord, run_pick
 
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
+SNAPSHOT_FORMAT = 2  # bump when PileSnapshot changes, so old cached piles are not read
 
 
 @dataclass
@@ -73,7 +74,13 @@ def check_fits(material, container: Container) -> None:
 
 def pile_key(run: RunConfig) -> str:
     """Name of a pile in the cache: everything that shapes it, and nothing else."""
-    shaping = {"material": run.material, "scene": asdict(run.scene), "sim": asdict(run.sim), "seed": run.seed}
+    shaping = {
+        "format": SNAPSHOT_FORMAT,
+        "material": run.material,
+        "scene": asdict(run.scene),
+        "sim": asdict(run.sim),
+        "seed": run.seed,
+    }
     return hashlib.sha256(json.dumps(shaping, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 

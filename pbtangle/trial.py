@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from pbtangle.config import MM, RunConfig
-from pbtangle.materials.pile import Pile
+from pbtangle.materials.pile import Pile, body_bounds
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.robot import Robot
 from pbtangle.strategies import PickPlan
@@ -96,7 +96,7 @@ def lifted_items(robot: Robot, pile: Pile, floor_top: float) -> Lifted:
     """Items held up by the gripper, found through the contact graph from the plates."""
     client = robot.client
     item_set = set(pile.bodies)
-    aabb_min = {b: client.getAABB(b)[0][2] for b in pile.bodies}
+    aabb_min = {b: body_bounds(client, b)[0][2] for b in pile.bodies}
     hanging = {b for b in pile.bodies if aabb_min[b] > floor_top + HANG_CLEARANCE}
     plate_points = [cp for cp in robot.plate_contacts() if cp[2] in hanging]
     touching = {cp[2] for cp in plate_points}

@@ -23,7 +23,7 @@ stem_stiffness: 38.0         # N mm^2, EST: as wild rocket
 protrusion_stiffness: 1.6    # N mm^2, EST: leaf E ~ 10 MPa x I(15 x 0.5 mm blade) = 0.16 mm^4
 joint_give: 6.0              # deg, EST: as plastic_herb
 joint_spring_back: 0.05      # per step, EST: as plastic_herb
-joint_damping: 0.1           # per step, EST: as plastic_herb
+joint_damping: 0.5           # per step, EST: as plastic_herb
 friction: 0.6                # fresh leaf, HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
 identical_strands: false     # natural variation (SPEC 3)
 seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed

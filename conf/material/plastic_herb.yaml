@@ -17,13 +17,12 @@ protrusion_length_sd: 6.0    # mm, EST: lengths vary along a strand (drawn once,
 protrusion_length_min: 5.0   # mm, EST
 protrusion_angle: 45.0       # deg from the stem towards its tip, EST
 leaf_shape: capsule          # branchlets (SPEC 3: protrusions branching off)
-protrusion_width: 1.2        # mm, EST: branchlet diameter
-protrusion_thickness: 1.2    # mm, EST: = diameter; stem and branchlets then share one density (1.57 vs bare 1.61 g/cm^3)
+protrusion_thickness: 1.2    # mm, EST: branchlet diameter; stem and branchlets then share one density (1.57 vs bare 1.61 g/cm^3)
 stem_stiffness: 30.0         # N mm^2, EST: soft PVC E ~ 25 MPa x I(2.2 mm rod) = 1.15 mm^4
 protrusion_stiffness: 5.0    # N mm^2, EST: E ~ 50 MPa x I(1.2 mm rod) = 0.10 mm^4
 joint_give: 6.0              # deg, EST: a joint holds up to the moment EI x 6 deg / spacing, then gives
-joint_spring_back: 0.05      # per 1 ms step (20 ms to spring back), EST; stable (issue measurement)
-joint_damping: 0.1           # per step, EST; stable (issue measurement)
+joint_spring_back: 0.05      # per 1 ms step (20 ms to spring back), EST; 0.01 never settled (2.5 m/s), 0.05-0.2 settle
+joint_damping: 0.5           # per step, EST; least jitter of 0.1 / 0.5 / 1 in a settled pile (issue measurement)
 friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch

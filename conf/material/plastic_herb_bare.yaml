@@ -14,7 +14,7 @@ protrusions_sd: 0.0
 stem_stiffness: 30.0         # N mm^2, EST: as plastic_herb
 joint_give: 6.0              # deg, EST: as plastic_herb
 joint_spring_back: 0.05      # per step, EST: as plastic_herb
-joint_damping: 0.1           # per step, EST: as plastic_herb
+joint_damping: 0.5           # per step, EST: as plastic_herb
 friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
 identical_strands: true      # SPEC 3
 seed: 0

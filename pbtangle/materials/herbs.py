@@ -11,8 +11,12 @@ joint holds its shape and springs back, above it the joint gives -- a rigid-plas
 stand-in for an elastic beam.  The limit is the moment an elastic beam of flexural
 rigidity EI reaches at the bend ``joint_give``: EI * give / (distance between joints
 about the same axis).  PHYSICS-NOTES.md: joints without motors explode, spherical
-joints are slow and unstable, and maximal coordinates do not work for herbs.  The
-measurement behind alternating axes (against two axes per node) is in the issue.
+joints are slow and unstable, and maximal coordinates do not work for herbs.
+Alternating axes rather than two axes per node (through a shapeless intermediate
+link): in a settled 7-strand pile 4.7 against 12.8 ms per step, with 27 instead of 38
+links a strand, and neighbouring capsules stay parent and child, so the self-collision
+flag alone keeps them apart (the two-axis chain needs a filter pair per node).
+Velocity motors as joint friction cost the same but give no spring back.
 
 Natural variation: strand ``i`` is drawn from ``numpy.random.default_rng([seed, i])``
 (strand 0 for every strand when ``identical_strands``), so the same config gives the
@@ -83,21 +87,10 @@ def capsule_volume(radius: float, length: float) -> float:
     return math.pi * radius**2 * (length - 2 * radius) + 4 / 3 * math.pi * radius**3
 
 
-def rotation_z_then_y(azimuth: float, tilt: float) -> np.ndarray:
-    """Rz(azimuth) Ry(tilt): takes z to the protrusion direction and y to the stem's tangent."""
-    ca, sa, ct, st = math.cos(azimuth), math.sin(azimuth), math.cos(tilt), math.sin(tilt)
-    rz = np.array([[ca, -sa, 0], [sa, ca, 0], [0, 0, 1]])
-    ry = np.array([[ct, 0, st], [0, 1, 0], [-st, 0, ct]])
-    return rz @ ry
-
-
-def quaternion(matrix: np.ndarray) -> tuple[float, float, float, float]:
-    """xyzw quaternion of a proper rotation matrix (w > 0 branch suffices: tilt < 90 degrees)."""
-    w = math.sqrt(max(0.0, 1 + np.trace(matrix))) / 2
-    x = (matrix[2, 1] - matrix[1, 2]) / (4 * w)
-    y = (matrix[0, 2] - matrix[2, 0]) / (4 * w)
-    z = (matrix[1, 0] - matrix[0, 1]) / (4 * w)
-    return (x, y, z, w)
+def protrusion_orientation(azimuth: float, tilt: float) -> tuple[float, float, float, float]:
+    """xyzw of Rz(azimuth) Ry(tilt): the link's z along the protrusion, its y along the stem's tangent."""
+    sz, cz, sy, cy = math.sin(azimuth / 2), math.cos(azimuth / 2), math.sin(tilt / 2), math.cos(tilt / 2)
+    return (-sz * sy, cz * sy, sz * cy, cz * cy)
 
 
 @dataclass
@@ -119,13 +112,13 @@ class HerbMaterial:
     protrusion_length_min: float = 5.0  # mm
     protrusion_angle: float = 45.0  # deg between a protrusion and the stem, towards the stem's +z end
     leaf_shape: str = "capsule"  # capsule (a branchlet) or blade (a thin box)
-    protrusion_width: float = 1.2  # mm: blade width along the stem; a capsule's diameter
-    protrusion_thickness: float = 1.2  # mm: blade thickness; a capsule's diameter
+    protrusion_width: float = 6.0  # mm: blade width along the stem (blades only)
+    protrusion_thickness: float = 1.2  # mm: blade thickness, or a capsule's diameter
     stem_stiffness: float = 30.0  # N mm^2, flexural rigidity EI of the stem
     protrusion_stiffness: float = 5.0  # N mm^2, EI of a protrusion
     joint_give: float = 6.0  # deg: the bend at which a joint's motor reaches its force limit
     joint_spring_back: float = 0.05  # fraction of a joint's bend undone per step (motor position gain)
-    joint_damping: float = 0.1  # fraction of a joint's velocity removed per step (motor velocity gain)
+    joint_damping: float = 0.5  # fraction of a joint's velocity removed per step (motor velocity gain)
     friction: float = 0.4
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
@@ -177,9 +170,9 @@ class HerbMaterial:
             f"a PyBullet multibody holds at most {MAX_LINKS}",
         )
         require(
-            self.max_protrusions == 0 or shortest / self.max_protrusions >= self.protrusion_width / 2,
+            self.max_protrusions == 0 or shortest / self.max_protrusions >= self._protrusion_across / 2,
             "material.protrusions",
-            f"{self.max_protrusions} protrusions of width {self.protrusion_width} mm do not fit along a {shortest:g} mm stem",
+            f"{self.max_protrusions} protrusions {self._protrusion_across} mm across do not fit along a {shortest:g} mm stem",
         )
         require(self.stem_stiffness > 0 and self.protrusion_stiffness > 0, "material.stem_stiffness", "stiffness must be positive")
         require(self.joint_give > 0, "material.joint_give", "must be positive")
@@ -262,17 +255,22 @@ class HerbMaterial:
             for j, length in enumerate(strand.protrusion_lengths)
         ]
 
+    def _stem_layout(self, strand: Strand) -> tuple[float, int, float]:
+        """Capsule length (m), index of the base capsule (the middle one) and the stem's lower end z (m, base frame)."""
+        s = strand.stem_length / self.stem_links
+        middle = (self.stem_links - 1) // 2
+        return s, middle, -(middle + 0.5) * s
+
     def parts(self, strand: Strand) -> list[Link]:
         """The base (the middle stem capsule) and then every link: upper stem, lower stem, protrusions."""
         n, r = self.stem_links, self.stem_radius * MM
-        s = strand.stem_length / n
-        middle = (n - 1) // 2
-        low = -(middle + 0.5) * s  # the stem's lower end in the base frame
+        s, middle, low = self._stem_layout(strand)
         stem_volume = capsule_volume(r, s)
         # Every other node bends about the same axis, so a joint stands for 2 s of stem.
         stem_force = self._joint_stiffness(self.stem_stiffness, 2 * s if n > 2 else s)
         axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
-        parts = [Link(-1, (0.0, 0.0, 0.0), (0, 0, 0, 1), axes[0], "stem", s, 0.0, stem_volume, 0.0)]
+        base = Link(-1, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0), "stem", s, 0.0, stem_volume, 0.0)  # no joint
+        parts = [base]
         link_of = {middle: -1}  # stem capsule -> its PyBullet link index (-1: the base)
         frame_z = {middle: 0.0}  # stem capsule -> its link frame's z in the base frame
         for k in [*range(middle + 1, n), *range(middle - 1, -1, -1)]:
@@ -280,24 +278,46 @@ class HerbMaterial:
             parent = k - 1 if up else k + 1
             node = low + (k if up else k + 1) * s
             parts.append(
-                Link(link_of[parent], (0.0, 0.0, node - frame_z[parent]), (0, 0, 0, 1), axes[(k - up) % 2], "stem",
-                     s, s / 2 if up else -s / 2, stem_volume, stem_force)
+                Link(
+                    parent=link_of[parent],
+                    position=(0.0, 0.0, node - frame_z[parent]),
+                    orientation=(0.0, 0.0, 0.0, 1.0),
+                    axis=axes[(k - up) % 2],
+                    shape="stem",
+                    length=s,
+                    centre=s / 2 if up else -s / 2,
+                    volume=stem_volume,
+                    stiffness=stem_force,
+                )
             )
             link_of[k], frame_z[k] = len(parts) - 2, node
         tilt = math.radians(self.protrusion_angle)
         previous = None
         for z, azimuth, length in self._roots(strand, low):
             k = min(n - 1, int((z - low) / s))
-            root = (r * math.cos(azimuth), r * math.sin(azimuth), z - frame_z[k])
             # The root touches the stem links either side of its own and the protrusion before it.
             beside = tuple(link_of[i] for i in (k - 1, k + 1) if 0 <= i < n) + (() if previous is None else (previous,))
             parts.append(
-                Link(link_of[k], root, quaternion(rotation_z_then_y(azimuth, tilt)), (0.0, 1.0, 0.0), self.leaf_shape,
-                     length, length / 2, self._protrusion_volume(length),
-                     self._joint_stiffness(self.protrusion_stiffness, length), beside)
+                Link(
+                    parent=link_of[k],
+                    position=(r * math.cos(azimuth), r * math.sin(azimuth), z - frame_z[k]),  # the root, on the stem surface
+                    orientation=protrusion_orientation(azimuth, tilt),
+                    axis=(0.0, 1.0, 0.0),  # the stem's tangent: folds the protrusion towards or away from the stem
+                    shape=self.leaf_shape,
+                    length=length,
+                    centre=length / 2,
+                    volume=self._protrusion_volume(length),
+                    stiffness=self._joint_stiffness(self.protrusion_stiffness, length),
+                    beside=beside,
+                )
             )
             previous = len(parts) - 2
         return parts
+
+    @property
+    def _protrusion_across(self) -> float:
+        """mm a protrusion spans across its length along the stem: blade width, capsule diameter."""
+        return self.protrusion_width if self.leaf_shape == "blade" else self.protrusion_thickness
 
     def _protrusion_volume(self, length: float) -> float:
         if self.leaf_shape == "blade":
@@ -306,12 +326,11 @@ class HerbMaterial:
 
     def _reach(self, strand: Strand) -> float:
         """m from the base centre to the farthest point of the straight strand."""
-        s = strand.stem_length / self.stem_links
-        low = -((self.stem_links - 1) // 2 + 0.5) * s
+        _, _, low = self._stem_layout(strand)
         reach = max(-low, low + strand.stem_length)
         tilt = math.radians(self.protrusion_angle)
         for z, _, length in self._roots(strand, low):
-            radial = self.stem_radius * MM + length * math.sin(tilt) + self.protrusion_width * MM / 2
+            radial = self.stem_radius * MM + length * math.sin(tilt) + self._protrusion_across * MM / 2
             reach = max(reach, math.hypot(radial, z + length * math.cos(tilt)))
         return reach
 

@@ -51,11 +51,12 @@ class Pile:
         return np.array([self.client.getBasePositionAndOrientation(b)[0] for b in self.bodies])
 
     def speeds(self, bodies: list[int] | None = None) -> np.ndarray:
-        return np.array([np.linalg.norm(self.client.getBaseVelocity(b)[0]) for b in (bodies or self.bodies)])
+        """Fastest point speed of each item: base and every link of a multibody (a whipping leaf counts)."""
+        return np.array([body_speed(self.client, b) for b in (bodies or self.bodies)])
 
     def top_z(self) -> float:
         """Height of the highest point of any item (m)."""
-        return max(self.client.getAABB(b)[1][2] for b in self.bodies)
+        return max(body_bounds(self.client, b)[1][2] for b in self.bodies)
 
     def escaped(self) -> int:
         """Items that are no longer inside the container."""
@@ -105,15 +106,19 @@ class Pile:
         return self.settle(sim)
 
     def snapshot(self) -> PileSnapshot:
-        """The pile's full rigid state, to rebuild it in a fresh world."""
+        """The pile's full state (bases and, for multibody items, their joints), to rebuild it in a fresh world."""
         poses = [self.client.getBasePositionAndOrientation(b) for b in self.bodies]
         velocities = [self.client.getBaseVelocity(b) for b in self.bodies]
+        joints = [self.client.getJointStates(b, range(self.client.getNumJoints(b))) or [] for b in self.bodies]
         return PileSnapshot(
             positions=np.array([p for p, _ in poses]),
             orientations=np.array([q for _, q in poses]),
             linear=np.array([v for v, _ in velocities]),
             angular=np.array([w for _, w in velocities]),
             masses=self.masses.copy(),
+            joint_counts=np.array([len(j) for j in joints], dtype=int),
+            joint_positions=np.array([state[0] for j in joints for state in j], dtype=float),
+            joint_velocities=np.array([state[1] for j in joints for state in j], dtype=float),
         )
 
     @classmethod
@@ -124,9 +129,13 @@ class Pile:
         ``restoreState`` in a used world does not (PHYSICS-NOTES.md: stale contacts);
         this is what makes trials paired, resumable and independent of their order.
         """
-        bodies = material.create_items(world.client, snapshot.positions, snapshot.orientations)
-        for body, v, w in zip(bodies, snapshot.linear, snapshot.angular):
-            world.client.resetBaseVelocity(body, v.tolist(), w.tolist())
+        client = world.client
+        bodies = material.create_items(client, snapshot.positions, snapshot.orientations)
+        starts = np.concatenate([[0], np.cumsum(snapshot.joint_counts)])
+        for k, (body, v, w) in enumerate(zip(bodies, snapshot.linear, snapshot.angular)):
+            client.resetBaseVelocity(body, v.tolist(), w.tolist())
+            for joint, index in enumerate(range(starts[k], starts[k + 1])):
+                client.resetJointState(body, joint, snapshot.joint_positions[index], snapshot.joint_velocities[index])
         return cls(world, container, bodies, snapshot.masses.copy())
 
 
@@ -139,6 +148,9 @@ class PileSnapshot:
     linear: np.ndarray
     angular: np.ndarray
     masses: np.ndarray
+    joint_counts: np.ndarray  # joints per item (0 for a rigid staple)
+    joint_positions: np.ndarray  # all items' joint positions, concatenated in item order
+    joint_velocities: np.ndarray
 
     def save(self, path: Path) -> None:
         """Write atomically, so a concurrent job never reads half a file."""
@@ -151,6 +163,22 @@ class PileSnapshot:
     def load(cls, path: Path) -> PileSnapshot:
         with np.load(path) as data:
             return cls(**{f.name: data[f.name] for f in fields(cls)})
+
+
+def body_bounds(client, body: int) -> tuple[np.ndarray, np.ndarray]:
+    """Axis-aligned bounds of a whole body: its base and every link (getAABB alone covers one link)."""
+    boxes = [client.getAABB(body, link) for link in range(-1, client.getNumJoints(body))]
+    return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+
+def body_speed(client, body: int) -> float:
+    """Fastest linear speed of the base or any link of ``body`` (m/s)."""
+    fastest = float(np.linalg.norm(client.getBaseVelocity(body)[0]))
+    links = client.getNumJoints(body)
+    if links:
+        states = client.getLinkStates(body, range(links), computeLinkVelocity=1)
+        fastest = max(fastest, max(float(np.linalg.norm(state[6])) for state in states))
+    return fastest
 
 
 def random_orientations(rng: np.random.Generator, count: int) -> np.ndarray:

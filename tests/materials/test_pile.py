@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from omegaconf import OmegaConf
 
 from pbtangle.config import SceneConfig, SimConfig
 from pbtangle.materials.pile import Pile, pour, wave_grid
+from pbtangle.materials.herbs import HerbMaterial
 from pbtangle.materials.staples import StapleMaterial
+from pbtangle.sim.assets import resource_dir
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.scene import build_scene, container_for
 from pbtangle.sim.world import World
+
+
+def load_material(name: str) -> dict:
+    return OmegaConf.to_container(OmegaConf.load(resource_dir("conf") / "material" / f"{name}.yaml"))
 
 SCENE = SceneConfig(name="staple_box")
 SIM = SimConfig()
@@ -76,3 +83,21 @@ def test_rebuilt_pile_replays_identically(poured):
             rebuilt.vibrate(SCENE, SIM, np.random.default_rng(11))
             finals.append(rebuilt.positions())
     assert np.array_equal(finals[0], finals[1])
+
+
+def test_snapshot_keeps_the_joint_state_of_multibody_items():
+    herbs = HerbMaterial(**{k: v for k, v in load_material("plastic_herb").items() if k != "_target_"})
+    positions = np.array([[0.60, 0.0, 0.9], [0.70, 0.0, 0.9]])
+    orientations = np.array([[0.0, 0.0, 0.0, 1.0]] * 2)
+    with physics_client(SIM) as client:
+        world = World(client, SIM)
+        bodies = herbs.create_items(client, positions, orientations)
+        for body in bodies:
+            for joint in range(client.getNumJoints(body)):
+                client.resetJointState(body, joint, 0.01 * (joint + 1), 0.0)
+        snapshot = Pile(world, container_for(SCENE), bodies, herbs.item_masses(2)).snapshot()
+    with physics_client(SIM) as client:
+        rebuilt = Pile.rebuild(World(client, SIM), container_for(SCENE), herbs, snapshot)
+        for body in rebuilt.bodies:
+            angles = [client.getJointState(body, j)[0] for j in range(client.getNumJoints(body))]
+            assert angles == pytest.approx([0.01 * (j + 1) for j in range(len(angles))])

@@ -1,0 +1,157 @@
+"""Herb strands: link counts within PyBullet's limit, masses as configured, contacts, a settling pile."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pbtangle.config import ConfigError, SceneConfig, SimConfig, build, resolve
+from pbtangle.materials.herbs import MAX_LINKS, HerbMaterial
+from pbtangle.materials.pile import pour
+from pbtangle.sim.client import physics_client
+from pbtangle.sim.scene import build_scene
+from pbtangle.sim.world import World
+
+SIM = SimConfig()
+UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
+HERBS = ["plastic_herb", "plastic_herb_bare", "wild_rocket", "parsley"]
+
+
+@pytest.fixture
+def material(compose_config):
+    """material(name, seed) -> the HerbMaterial the CLI would build."""
+
+    def _material(name: str, seed: int = 0) -> HerbMaterial:
+        return build(resolve(compose_config([f"material={name}", f"seed={seed}"])).material)
+
+    return _material
+
+
+def create(client, material: HerbMaterial, count: int, spacing: float = 0.3) -> list[int]:
+    """``count`` upright strands in a row, far enough apart not to touch."""
+    positions = np.array([[spacing * i, 0.0, 0.5] for i in range(count)])
+    return material.create_items(client, positions, np.tile(UPRIGHT, (count, 1)))
+
+
+def body_mass(client, body: int) -> float:
+    return sum(client.getDynamicsInfo(body, link)[0] for link in range(-1, client.getNumJoints(body)))
+
+
+def link_speeds(client, body: int) -> np.ndarray:
+    states = client.getLinkStates(body, list(range(client.getNumJoints(body))), computeLinkVelocity=1)
+    return np.array([np.linalg.norm(client.getBaseVelocity(body)[0]), *(np.linalg.norm(s[6]) for s in states)])
+
+
+@pytest.mark.parametrize("name", HERBS)
+def test_configs_build_strands_that_rest_without_touching_themselves(material, name):
+    herb = material(name)
+    with physics_client(SIM) as client:
+        bodies = create(client, herb, 3)
+        client.performCollisionDetection()
+        for index, body in enumerate(bodies):
+            assert client.getNumJoints(body) == herb.stem_links - 1 + len(herb.strand(index).protrusion_lengths)
+            assert client.getNumJoints(body) <= MAX_LINKS
+            assert client.getContactPoints(body, body) == ()
+
+
+def test_protrusions_are_present_or_absent_as_configured(material):
+    leafy, bare = material("plastic_herb"), material("plastic_herb_bare")
+    lengths = leafy.strand(0).protrusion_lengths
+    assert len(lengths) == 16 and np.ptp(lengths) > 0 and lengths.min() >= leafy.protrusion_length_min * 1e-3
+    assert np.array_equal(leafy.strand(5).protrusion_lengths, lengths)  # plastic strands are identical
+    assert len(bare.strand(0).protrusion_lengths) == 0
+    assert (leafy.protrusion_length_mm, bare.protrusion_length_mm) == (15.0, 0.0)
+    assert not leafy.discard_empty
+
+
+@pytest.mark.parametrize(
+    ("overrides", "field"),
+    [
+        ({"stem_length": 2000.0, "stem_links": 129, "protrusions": 0}, "stem_links"),
+        ({"stem_length": 1000.0, "stem_links": 100, "protrusions": 20, "protrusions_sd": 5.0}, "protrusions"),
+    ],
+)
+def test_more_than_127_links_stops_naming_the_field(overrides, field):
+    with pytest.raises(ConfigError, match=rf"^material\.{field}: .*at most {MAX_LINKS}"):
+        HerbMaterial(**overrides)
+
+
+def test_too_many_links_from_the_command_line_names_the_field(compose_config):
+    run = resolve(compose_config(["material=plastic_herb", "material.protrusions=120"]))
+    with pytest.raises(ConfigError, match=r"^material\.protrusions: .*127"):
+        build(run.material)
+
+
+def test_plastic_strands_weigh_exactly_the_configured_mass(material):
+    herb = material("plastic_herb")
+    assert herb.item_count() == 28  # 30 g / 1.08 g (SPEC 5, E1)
+    assert np.allclose(herb.item_masses(4), 1.08e-3)
+    with physics_client(SIM) as client:
+        assert [body_mass(client, b) for b in create(client, herb, 4)] == pytest.approx([1.08e-3] * 4)
+
+
+def test_plant_strands_vary_and_are_built_with_their_listed_masses(material):
+    rocket = material("wild_rocket", seed=7)
+    masses = rocket.item_masses(6)
+    assert np.ptp(masses) > 0 and np.all((0.2e-3 <= masses) & (masses <= 0.8e-3))  # HARDWARE.md 0.2-0.8 g
+    assert np.array_equal(masses, material("wild_rocket", seed=7).item_masses(6))
+    assert not np.array_equal(masses, material("wild_rocket", seed=8).item_masses(6))
+    assert abs(rocket.item_masses(rocket.item_count()).sum() - 0.060) < 0.8e-3
+    with physics_client(SIM) as client:  # built in two waves, as a pour does
+        waves = create(client, rocket, 4) + rocket.create_items(client, np.array([[0, 1, 0.5], [0, 2, 0.5]]), np.tile(UPRIGHT, (2, 1)))
+        assert [body_mass(client, b) for b in waves] == pytest.approx(masses.tolist(), rel=1e-9)
+    with physics_client(SIM) as client:  # a fresh world builds the same strands again
+        assert [body_mass(client, b) for b in create(client, rocket, 6)] == pytest.approx(masses.tolist(), rel=1e-9)
+
+
+def test_bent_joints_spring_back_to_the_rest_shape(material):
+    herb = material("plastic_herb")
+    with physics_client(SIM) as client:
+        client.setGravity(0, 0, 0)
+        (body,) = create(client, herb, 1)
+        client.resetJointState(body, 1, 0.3)
+        for _ in range(300):
+            client.stepSimulation()
+        assert abs(client.getJointState(body, 1)[0]) < 0.01
+
+
+def test_stem_links_of_one_strand_that_are_not_neighbours_collide(material):
+    herb = material("plastic_herb_bare")
+    with physics_client(SIM) as client:
+        (body,) = create(client, herb, 1)
+        up, down = 1, 6  # the x-axis joints nearest the base on either half
+        assert client.getJointInfo(body, up)[13] == client.getJointInfo(body, down)[13] == (1.0, 0.0, 0.0)
+        # Fold the two halves towards each other: a U whose arms cross.
+        client.resetJointState(body, up, 2.4)
+        client.resetJointState(body, down, -2.4)
+        client.performCollisionDetection()
+        pairs = {(cp[3], cp[4]) for cp in client.getContactPoints(body, body)}
+        parent = {j: client.getJointInfo(body, j)[16] for j in range(client.getNumJoints(body))}
+        assert pairs
+        assert all(parent.get(a) != b and parent.get(b) != a for a, b in pairs)
+
+
+def test_links_of_two_strands_collide(material):
+    herb = material("plastic_herb_bare")
+    with physics_client(SIM) as client:
+        lying = np.array([[0.7071068, 0.0, 0.0, 0.7071068], [0.5, 0.5, 0.5, 0.5]])  # along -y and along x
+        a, b = herb.create_items(client, np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.1]]), lying)
+        client.performCollisionDetection()
+        assert client.getContactPoints(a, b)
+
+
+def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
+    herb = dataclasses.replace(material("plastic_herb"), pile_mass=6.5)
+    scene = SceneConfig(name="herb_box", box_inner=[180.0, 135.0, 70.0])  # SPEC 5, E1
+    with physics_client(SIM) as client:
+        world = World(client, SIM)
+        container = build_scene(client, scene).container
+        pile = pour(world, container, herb, SIM, np.random.default_rng(0))
+        assert len(pile.bodies) == 6
+        assert pile.speeds().max() < SIM.settle_speed
+        speeds = np.concatenate([link_speeds(client, b) for b in pile.bodies])
+        assert np.all(np.isfinite(speeds)) and speeds.max() < SIM.blowup_speed
+        links = np.array([client.getLinkState(b, j)[0] for b in pile.bodies for j in range(client.getNumJoints(b))])
+        assert pile.escaped() == 0 and np.all(container.contains(links, margin=0.002))
