@@ -92,12 +92,12 @@ class PenetrationMonitor:
                 self.worst = -cp[8]
 
 
-def lifted_items(robot: Robot, pile: Pile, floor_top: float) -> Lifted:
+def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
     """Items held up by the gripper, found through the contact graph from the plates."""
     client = robot.client
     item_set = set(pile.bodies)
     aabb_min = {b: body_bounds(client, b)[0][2] for b in pile.bodies}
-    hanging = {b for b in pile.bodies if aabb_min[b] > floor_top + HANG_CLEARANCE}
+    hanging = {b for b in pile.bodies if aabb_min[b] > pile_top + HANG_CLEARANCE}
     plate_points = [cp for cp in robot.plate_contacts() if cp[2] in hanging]
     touching = {cp[2] for cp in plate_points}
     plate_overlap = max([0.0, *(-cp[8] for cp in plate_points)])
@@ -168,8 +168,9 @@ def run_pick(
     reasons = []
     if not np.all(np.isfinite(speeds)) or speeds.max() > cfg.sim.blowup_speed:
         reasons.append(f"physics blow-up: an item moved at {np.nanmax(speeds):.1f} m/s")
-    if pile.escaped() - len(lifted.bodies) > 0:
-        reasons.append(f"{pile.escaped() - len(lifted.bodies)} item(s) left the container")
+    escaped = pile.escaped(ignore=lifted.bodies)
+    if escaped:
+        reasons.append(f"{escaped} item(s) left the container")
     hold_bound = HOLD_PENETRATION_BOUND * material.thinnest_feature
     if lifted.worst_plate_overlap > hold_bound:
         reasons.append(f"a lifted item overlaps a plate by {lifted.worst_plate_overlap / MM:.3f} mm (> {hold_bound / MM:.3f} mm)")

@@ -58,9 +58,11 @@ class Pile:
         """Height of the highest point of any item (m)."""
         return max(body_bounds(self.client, b)[1][2] for b in self.bodies)
 
-    def escaped(self) -> int:
-        """Items that are no longer inside the container."""
-        return int(np.sum(~self.container.contains(self.positions(), margin=0.002)))
+    def escaped(self, ignore=()) -> int:
+        """Items, other than those in ``ignore`` (e.g. the ones held up), no longer inside the container."""
+        skip = set(ignore)
+        kept = [i for i, b in enumerate(self.bodies) if b not in skip]
+        return int(np.sum(~self.container.contains(self.positions()[kept], margin=0.002))) if kept else 0
 
     def settle(self, sim: SimConfig, bodies: list[int] | None = None, speed: float | None = None, max_time: float | None = None) -> SettleResult:
         """Step until every item (of ``bodies``) is slower than ``speed``, or time runs out."""
