@@ -149,6 +149,7 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
         "pile_formation_wall_s": pile_wall,
         "pile_items": int(len(snapshot.masses)),
     }
+    (output_dir / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str))  # there even if interrupted
     done = finished_trials(results)
     todo = [i for i in range(run.trials) if i not in done]
     for trial in tqdm(todo, desc=f"{strategy.name} {material.name}", unit="pick", disable=not progress):
