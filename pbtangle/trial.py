@@ -111,14 +111,16 @@ def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
                 if other in hanging and other not in held:
                     held.add(other)
                     queue.append(other)
-    between = [b for b in held if b in touching or _between_plates(robot, client.getBasePositionAndOrientation(b)[0])]
+    position, rotation = robot.tool_pose()
+    between = [
+        b for b in held if b in touching or _between_plates(robot, position, rotation, client.getBasePositionAndOrientation(b)[0])
+    ]
     entangled = [b for b in held if b not in set(between)]
     return Lifted(sorted(held), sorted(between), sorted(entangled), worst, plate_overlap)
 
 
-def _between_plates(robot: Robot, point) -> bool:
-    """Whether ``point`` lies in the volume swept between the two plates."""
-    position, rotation = robot.tool_pose()
+def _between_plates(robot: Robot, position: np.ndarray, rotation: np.ndarray, point) -> bool:
+    """Whether ``point`` lies in the volume between the two plates of a tool at ``position``, ``rotation``."""
     local = rotation.T @ (np.asarray(point) - position)
     half_gap = 0.5 * robot.aperture()
     return abs(local[0]) <= half_gap and abs(local[1]) <= 0.5 * robot.plates.width and -robot.plates.length <= local[2] <= 0.0

@@ -92,6 +92,7 @@ class Pile:
         peak = scene.vibration_amplitude * 1e-3 * omega**2
         steps = self.world.steps_for(scene.vibration_sim_time) if scene.vibration_sim_time > 0 else 0
         start, phi, heading = self.world.sim_time, rng.uniform(0, 2 * math.pi), rng.uniform(0, 2 * math.pi)
+        sim_gravity = self.client.getPhysicsEngineParameters()["gravityAccelerationZ"]
 
         def shake() -> None:
             phase = omega * (self.world.sim_time - start) + phi
@@ -100,7 +101,6 @@ class Pile:
                 horizontal * math.cos(heading), horizontal * math.sin(heading), sim_gravity - peak * math.sin(phase)
             )
 
-        sim_gravity = self.client.getPhysicsEngineParameters()["gravityAccelerationZ"]
         try:
             self.world.step(steps, before=shake)
         finally:

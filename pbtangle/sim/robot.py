@@ -213,18 +213,17 @@ class Robot:
         down = rotation[:, 2]
         return float(sum(-cp[9] * np.dot(cp[7], down) for cp in self.plate_contacts()))
 
-    def plate_contacts(self):
-        """Contact points on the two plates (pybullet tuples)."""
-        points = []
-        for j in self.plate_joints:
-            points.extend(self.client.getContactPoints(bodyA=self.body, linkIndexA=j))
-        return points
+    def contacts_by_plate(self) -> list[list]:
+        """Contact points (pybullet tuples) on each plate, left then right."""
+        return [self.client.getContactPoints(bodyA=self.body, linkIndexA=j) for j in self.plate_joints]
+
+    def plate_contacts(self) -> list:
+        """Contact points on either plate."""
+        return [cp for points in self.contacts_by_plate() for cp in points]
 
     def plate_normal_force(self) -> tuple[float, float]:
         """Summed normal force on each plate (N)."""
-        return tuple(
-            sum(cp[9] for cp in self.client.getContactPoints(bodyA=self.body, linkIndexA=j)) for j in self.plate_joints
-        )
+        return tuple(sum(cp[9] for cp in points) for points in self.contacts_by_plate())
 
     def drive_plates(self, half_aperture: float, speed: float, force: float) -> None:
         """Position command: move both plates toward ``half_aperture`` at ``speed``, with at most ``force`` each."""
@@ -247,9 +246,9 @@ class Robot:
         force = 0.5 * self.gripper.squeeze_force
         speed = self.gripper.plate_speed
         _, rotation = self.tool_pose()
-        for j, axis in zip(self.plate_joints, self.plate_axes):
+        for j, axis, points in zip(self.plate_joints, self.plate_axes, self.contacts_by_plate()):
             closing_speed = -self.client.getJointState(self.body, j)[1]
-            touching = any(cp[2] in self.held_items for cp in self.client.getContactPoints(bodyA=self.body, linkIndexA=j))
+            touching = any(cp[2] in self.held_items for cp in points)
             if touching and closing_speed < speed:
                 self.client.setJointMotorControl2(self.body, j, self.client.VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
                 where = self.client.getLinkState(self.body, j, computeForwardKinematics=True)[0]
