@@ -12,7 +12,7 @@ defaults:
   - experiment: null
   - _self_
 
-trials: 1          # one pick from the 60 g pile takes ~5 min today (README: Cost today); 2 min is not yet reachable
+trials: 1          # one pick from the 60 g pile took 7.5 min on an idle machine (README: Cost today); 2 min is not yet reachable
 seed: 0
 pile_cache: runs/piles
 save_maps: false   # true: PNGs of depth, GI and entanglement maps per trial (strategies that look)
