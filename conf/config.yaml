@@ -9,8 +9,8 @@ defaults:
   - strategy: fp
   - camera: d435i
   - sim: default
-  - experiment: null
   - _self_
+  - experiment: null   # a preset of conf/experiment/ overrides everything above
 
 trials: 1          # one pick from the 60 g pile took 7.5 min on an idle machine (README: Cost today); 2 min is not yet reachable
 seed: 0
@@ -23,6 +23,9 @@ gripper:
   full_stroke_time: 0.35 # s; HARDWARE.md EST 0.3-0.4 s
 
 hydra:
+  callbacks:
+    report:  # a sweep writes its study-style report into its directory when it ends
+      _target_: pbtangle.report.ReportCallback
   run:
     dir: runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
@@ -31,4 +34,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [trials, seed, pile_cache, save_maps]
+        exclude_keys: [trials, seed, pile_cache, save_maps, trials_scale, models_dir, experiment]

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
-from pbtangle.config import ConfigError, register
+from pbtangle.config import ConfigError, register, resolve
 from pbtangle.experiment import run_trials, summary
+from pbtangle.suite import run_suite
 from pbtangle.sim.assets import resource_dir
 
 log = logging.getLogger("pbtangle")
@@ -23,6 +24,12 @@ def app(cfg: DictConfig) -> None:
     output = Path(HydraConfig.get().runtime.output_dir)
     experiment = cfg.experiment.name if cfg.get("experiment") else "default"
     try:
+        if cfg.get("experiment") and cfg.experiment.get("parts"):
+            steps = OmegaConf.to_container(cfg.experiment.parts, resolve=True)
+            part_overrides = list(cfg.experiment.get("part_overrides", []))
+            report = run_suite(resolve(cfg), steps, list(HydraConfig.get().overrides.task), part_overrides, output)
+            log.info("%s finished -> %s", experiment, report)
+            return
         frame = run_trials(cfg, output, experiment=experiment)
     except ConfigError as error:
         log.error("invalid configuration: %s", error)

@@ -82,6 +82,9 @@ class SimConfig:
     grip_substeps: int = 8  # steps per time_step while the plates squeeze
     grip_solver_iterations: int = 100
     grip_contact_erp: float = 0.8
+    rest_margin: float | None = 5.0  # mm beyond the plates' reach where settled rigid items rest until touched; null: none rest
+    wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
+    wake_check_time: float = 5e-4  # s between checks of the wake rule
 
     def __post_init__(self) -> None:
         require(0.0 < self.time_step <= 0.01, "sim.time_step", f"{self.time_step} s must be in (0, 0.01]")
@@ -90,17 +93,29 @@ class SimConfig:
         require(self.settle_max_time > 0.0, "sim.settle_max_time", "must be positive")
         require(self.grip_substeps >= 1, "sim.grip_substeps", "must be at least 1")
         require(0.0 < self.grip_contact_erp <= 1.0, "sim.grip_contact_erp", "must be in (0, 1]")
+        require(self.rest_margin is None or self.rest_margin >= 0.0, "sim.rest_margin", "must be >= 0 mm, or null")
+        require(self.wake_travel > 0.0, "sim.wake_travel", "must be positive")
+        require(self.wake_check_time > 0.0, "sim.wake_check_time", "must be positive")
 
     @property
     def grip_refinement(self) -> Refinement:
         return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp)
 
 
+SCENE_KINDS = ("box", "open_area")
+
+
 @dataclass
 class SceneConfig:
-    """The table, the picking container and the scale (SPEC 2, 5)."""
+    """The table, the picking container and the scale (SPEC 2, 5).
+
+    ``kind: box`` (E2-E3): a box of ``box_inner`` on the scale.  ``kind: open_area``
+    (E1, E4-E7): a flat, rimless area of ``area`` on the table, and a ``reform_box``
+    that re-forms the pile before every trial (SPEC 3: poured in, tipped out).
+    """
 
     name: str = MISSING
+    kind: str = "box"  # box | open_area
     table_height: float = 0.75  # m, top surface above the floor
     centre_x: float = 0.65  # m, picking-area centre in front of the robot
     centre_y: float = 0.0
@@ -116,10 +131,36 @@ class SceneConfig:
     scale_error: float = 0.0005  # combined error 0.05 %, applied as a gain error
     scale_noise: float = 0.15  # g RMS (HX711 noise floor)
     scale_resolution: float = 0.2  # g
+    # open_area only (conf/scene/herb_area.yaml says where each value comes from)
+    area: list[float] = field(default_factory=lambda: [300.0, 250.0])  # mm, x y of the open picking area
+    area_board: float = 5.0  # mm, thickness of the board that is the area (rimless)
+    reform_box: list[float] | None = None  # mm, x y z inside the re-forming box; null for kind: box
+    reform_tip_angle: float = 135.0  # deg the box is turned through to empty it
+    reform_tip_speed: float = 90.0  # deg/s, a hand turning the box
+    reform_hold: float = 1.0  # s at most held tipped, until the box is empty
+    reform_clearance: float = 10.0  # mm between the tipped box's lowest point and the area
 
     def __post_init__(self) -> None:
+        require(self.kind in SCENE_KINDS, "scene.kind", f"{self.kind!r} is not one of {SCENE_KINDS}")
         require(len(self.box_inner) == 3 and min(self.box_inner) > 0, "scene.box_inner", "needs three positive sizes (mm)")
         require(self.box_wall > 0, "scene.box_wall", "must be positive")
+        if self.kind == "open_area":
+            require(len(self.area) == 2 and min(self.area) > 0, "scene.area", f"{list(self.area)} needs two positive sizes (mm)")
+            require(self.area_board > 0, "scene.area_board", "must be positive")
+            require(self.reform_box is not None, "scene.reform_box", "an open area needs the box that re-forms its pile (x y z, mm)")
+            box = list(self.reform_box)
+            require(len(box) == 3 and min(box) > 0, "scene.reform_box", f"{box} needs three positive sizes (mm)")
+            require(
+                box[0] + 2 * self.box_wall <= self.area[0] and box[1] + 2 * self.box_wall <= self.area[1],
+                "scene.reform_box",
+                f"{box[0]:g} x {box[1]:g} mm (walls {self.box_wall:g} mm) is larger than the {self.area[0]:g} x {self.area[1]:g} mm area it empties onto",
+            )
+            require(90.0 < self.reform_tip_angle <= 180.0, "scene.reform_tip_angle", f"{self.reform_tip_angle} deg must be in (90, 180] to empty the box")
+            require(self.reform_tip_speed > 0, "scene.reform_tip_speed", "must be positive")
+            require(self.reform_hold >= 0, "scene.reform_hold", "must not be negative")
+            require(self.reform_clearance >= 0, "scene.reform_clearance", "must not be negative")
+        else:
+            require(self.reform_box is None, "scene.reform_box", "only an open_area scene re-forms its pile from a box; use null")
         require(self.vibration_sim_time >= 0, "scene.vibration_sim_time", "must not be negative")
         require(self.vibration_frequency > 0, "scene.vibration_frequency", "must be positive")
 
@@ -148,6 +189,17 @@ class RobotConfig:
 
 
 @dataclass
+class SkillConfig:
+    """Mass-constrained picking (SPEC 4.6): which model turns a target mass into an aperture."""
+
+    kind: str = "linear"  # linear (the study's least-squares line) | monotone (isotonic, SPEC 7)
+    model: str | None = None  # a saved model (JSON) to apply; needed when target_mass is set
+
+    def __post_init__(self) -> None:
+        require(self.kind in ("linear", "monotone"), "skill.kind", f"'{self.kind}' is not one of linear, monotone")
+
+
+@dataclass
 class RunConfig:
     """The whole resolved run; materials and strategies stay ``_target_`` nodes."""
 
@@ -163,19 +215,38 @@ class RunConfig:
     camera: Any = MISSING
     experiment: Any = None
     save_maps: bool = False  # PNGs of the depth image and the GI / entanglement maps for every trial
+    trials_scale: float = 1.0  # presets multiply their trial counts by this (${scaled:60} in a preset)
+    paired: bool = True  # trial i of every condition starts from the same pile; false: each condition its own
+    target_mass: float | None = None  # g: pick this much; the aperture comes from the skill model
+    skill: SkillConfig = field(default_factory=SkillConfig)
+    models_dir: str = "runs/models"  # where experiments save fitted picking models (E6) for others (E7)
 
     def __post_init__(self) -> None:
         require(self.trials >= 1, "trials", f"{self.trials} must be at least 1")
         require(self.seed >= 0, "seed", f"{self.seed} must not be negative")
+        require(self.trials_scale > 0.0, "trials_scale", f"{self.trials_scale} must be positive")
+        require(self.target_mass is None or self.target_mass > 0.0, "target_mass", f"{self.target_mass} g must be positive")
+        require(
+            self.target_mass is None or self.skill.model is not None,
+            "skill.model",
+            "a target_mass needs a fitted picking model (run the training experiment first, e.g. experiment=e6_mass_skill)",
+        )
 
 
 SCHEMA_NAME = "run_schema"
+
+
+def scaled_trials(count: int, *, _root_: DictConfig) -> int:
+    """A preset's trial count times ``trials_scale``, never below one trial."""
+    return max(1, round(count * _root_.trials_scale))
 
 
 def register() -> None:
     """Put the run schema in Hydra's ConfigStore; conf/config.yaml builds on it, so every
     YAML value is type-checked (and unknown keys refused) as Hydra composes."""
     ConfigStore.instance().store(name=SCHEMA_NAME, node=RunConfig)
+    if not OmegaConf.has_resolver("scaled"):
+        OmegaConf.register_new_resolver("scaled", scaled_trials)
 
 
 def build(node: Any) -> Any:

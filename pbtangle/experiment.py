@@ -25,7 +25,7 @@ from omegaconf import OmegaConf
 from tqdm import tqdm
 
 import pbtangle
-from pbtangle.config import ConfigError, RunConfig, build, resolve
+from pbtangle.config import MM, ConfigError, RunConfig, build, resolve
 from pbtangle.materials.pile import Pile, PileSnapshot, pour
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.camera import CameraSpec, OverheadCamera
@@ -33,12 +33,14 @@ from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import Robot
 from pbtangle.sim.scene import Container, Scene, build_scene, container_for
 from pbtangle.sim.world import World
+from pbtangle.skill import SkillError, load_model
 from pbtangle.strategies import PickContext
 from pbtangle.trial import TrialRecord, run_pick
 
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
 SNAPSHOT_FORMAT = 2  # bump when PileSnapshot changes, so old cached piles are not read
+PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "rest_margin", "wake_travel", "wake_check_time")
 
 
 @dataclass
@@ -78,7 +80,7 @@ def pile_key(run: RunConfig) -> str:
         "format": SNAPSHOT_FORMAT,
         "material": run.material,
         "scene": asdict(run.scene),
-        "sim": asdict(run.sim),
+        "sim": {k: v for k, v in asdict(run.sim).items() if k not in PICK_ONLY_SETTINGS},
         "seed": run.seed,
     }
     return hashlib.sha256(json.dumps(shaping, sort_keys=True, default=str).encode()).hexdigest()[:16]
@@ -161,6 +163,30 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
     return pd.read_csv(results)
 
 
+def job_aperture(run: RunConfig) -> float:
+    """The opening w (mm) of this job: the configured one, or the skill model's choice for the target mass."""
+    if run.target_mass is None:
+        return run.gripper.aperture
+    try:
+        choice = load_model(run.skill.model).aperture_for(run.target_mass)
+    except SkillError as error:
+        raise ConfigError(f"skill.model: {error}") from None
+    return choice.aperture_mm
+
+
+def trial_seed(run: RunConfig, trial: int) -> list[int]:
+    """Seed of trial ``trial``'s re-packing and random choices.
+
+    Paired (the default), it depends on the seed and the trial number only, so trial i of
+    every condition meets the same pile; unpaired, each condition (strategy, gripper,
+    target) draws its own, like separate sessions on the rig.
+    """
+    if run.paired:
+        return [run.seed, 1, trial]
+    condition = json.dumps([run.strategy, asdict(run.gripper), run.target_mass], sort_keys=True, default=str)
+    return [run.seed, 1, trial, int(hashlib.sha256(condition.encode()).hexdigest()[:8], 16)]
+
+
 def one_trial(
     run: RunConfig,
     material,
@@ -172,7 +198,8 @@ def one_trial(
     maps: Path | None = None,
 ) -> TrialRecord:
     """Trial ``trial``: rebuild the pile, re-pack it with this trial's vibration, look, plan, pick, measure."""
-    rng = np.random.default_rng([run.seed, 1, trial])
+    rng = np.random.default_rng(trial_seed(run, trial))
+    aperture_mm = job_aperture(run)
     with stage(run) as st:
         pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
         pile.vibrate(run.scene, run.sim, rng)
@@ -180,7 +207,7 @@ def one_trial(
         context = PickContext(
             area_centre=(float(container.centre[0]), float(container.centre[1])),
             area_size=(float(container.inner[0]), float(container.inner[1])),
-            aperture=run.gripper.aperture_m,
+            aperture=aperture_mm * MM,
             max_aperture=st.robot.plates.max_aperture,
             rng=rng,
         )
@@ -206,6 +233,7 @@ def one_trial(
             material=material,
             strategy_name=strategy.name,
             discard_empty=material.discard_empty,
+            target_mass_g=run.target_mass,
         )
 
 

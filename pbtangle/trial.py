@@ -18,7 +18,8 @@ import numpy as np
 from pbtangle.config import MM, RunConfig
 from pbtangle.materials.pile import Pile, body_bounds
 from pbtangle.scale import ScaleModel
-from pbtangle.sim.robot import Robot
+from pbtangle.sim.resting import RestingItems
+from pbtangle.sim.robot import PlateGeometry, Robot
 from pbtangle.strategies import PickPlan
 
 HOLD_PENETRATION_BOUND = 0.2  # of the thinnest feature: a lifted item held deeper is held by overlap, not contact
@@ -61,6 +62,8 @@ class TrialRecord:
     max_penetration_mm: float  # deepest plate-item overlap at any step of the pick
     hold_penetration_mm: float  # deepest plate overlap of a lifted item, at the reading
     max_item_overlap_mm: float
+    awake_items: int  # items the physics stepped by the end of the pick (the rest stayed at rest, untouched)
+    woken_items: int  # of them, resting items that a moving body woke during the pick
     final_aperture_mm: float
     tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
     plate_force_n: float
@@ -126,6 +129,17 @@ def _between_plates(robot: Robot, position: np.ndarray, rotation: np.ndarray, po
     return abs(local[0]) <= half_gap and abs(local[1]) <= 0.5 * robot.plates.width and -robot.plates.length <= local[2] <= 0.0
 
 
+def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: float) -> list[int]:
+    """Items centred more than ``margin`` outside every place the plates sweep in ``plan``."""
+    half_opening = 0.5 * max(plan.aperture, plan.spread_width or 0.0) + plates.thickness + margin
+    half_side = 0.5 * plates.width + margin
+    offset = pile.positions()[:, :2] - (plan.x, plan.y)
+    along = offset @ np.array([np.cos(plan.yaw), np.sin(plan.yaw)])
+    across = offset @ np.array([-np.sin(plan.yaw), np.cos(plan.yaw)])
+    far = (np.abs(along) > half_opening) | (np.abs(across) > half_side)
+    return [body for body, beyond in zip(pile.bodies, far) if beyond]
+
+
 def run_pick(
     cfg: RunConfig,
     robot: Robot,
@@ -140,6 +154,7 @@ def run_pick(
     material,
     strategy_name: str,
     discard_empty: bool,
+    target_mass_g: float | None = None,
 ) -> TrialRecord:
     """Execute ``plan`` on a settled ``pile`` and measure it; the pile is left as the pick left it."""
     world = robot.world
@@ -147,21 +162,30 @@ def run_pick(
     floor = pile.container.floor_z
     pile_top = pile.top_z()
     monitor = PenetrationMonitor(robot, pile.bodies)
+    grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
+    every = max(1, round(cfg.sim.wake_check_time / grip_step))
+    resting = RestingItems(robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every)
+    if cfg.sim.rest_margin is not None:
+        resting.rest(out_of_reach(pile, plan, robot.plates, cfg.sim.rest_margin * MM))
+
+    def after() -> None:
+        monitor()
+        resting()
 
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
     with world.refined(cfg.sim.grip_refinement):
         inserted = robot.move_vertical(
-            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=monitor, stop_force=cfg.robot.insertion_force
+            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after, stop_force=cfg.robot.insertion_force
         )
         if not inserted:
-            robot.move_vertical(robot.halted_at + cfg.robot.backoff * MM, cfg.robot.lower_speed, after=monitor)
+            robot.move_vertical(robot.halted_at + cfg.robot.backoff * MM, cfg.robot.lower_speed, after=after)
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
-            robot.open_to(plan.spread_width, after=monitor)
-        robot.close(pile.bodies, after=monitor)
+            robot.open_to(plan.spread_width, after=after)
+        robot.close(pile.bodies, after=after)
         final_aperture = robot.aperture()
-        robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=monitor)
-        robot.step(world.steps_for(cfg.robot.hold_time), after=monitor)
+        robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=after)
+        robot.step(world.steps_for(cfg.robot.hold_time), after=after)
         lifted = lifted_items(robot, pile, pile_top)
         force = float(np.mean(robot.plate_normal_force()))  # inside: the engine reports impulse / current step
     index = {b: i for i, b in enumerate(pile.bodies)}
@@ -190,7 +214,7 @@ def run_pick(
         protrusion_length_mm=material.protrusion_length_mm,
         pile_mass_g=material.pile_mass,
         aperture_mm=plan.aperture / MM,
-        target_mass_g=None,
+        target_mass_g=target_mass_g,
         picked_mass_g=reading,
         true_mass_g=true_mass * 1e3,
         n_lifted=len(lifted.bodies),
@@ -202,6 +226,8 @@ def run_pick(
         max_penetration_mm=monitor.worst / MM,
         hold_penetration_mm=lifted.worst_plate_overlap / MM,
         max_item_overlap_mm=lifted.worst_item_overlap / MM,
+        awake_items=len(resting.awake),
+        woken_items=resting.woken,
         final_aperture_mm=final_aperture / MM,
         tip_height_mm=insertion_depth / MM,
         plate_force_n=force,

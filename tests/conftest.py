@@ -15,10 +15,10 @@ def compose_config():
     """compose_config(overrides) -> the DictConfig `python -m pbtangle` would run."""
     register()
 
-    def _compose(overrides=()):
+    def _compose(overrides=(), with_hydra=False):
         GlobalHydra.instance().clear()
         with initialize_config_dir(config_dir=str(resource_dir("conf")), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides))
+            return compose(config_name="config", overrides=list(overrides), return_hydra_config=with_hydra)
 
     yield _compose
     GlobalHydra.instance().clear()

@@ -6,3 +6,9 @@ contact_breaking_threshold: 0.001  # m: the 0.02 m default inflates every AABB b
 settle_speed: 0.005              # m/s: the pile has settled when every item is slower
 settle_max_time: 3.0             # s of simulated time before settling gives up
 blowup_speed: 5.0                # m/s: an item this fast means the physics blew up
+grip_substeps: 8                 # steps per time_step while the plates squeeze (wire passes a plate at 1 ms)
+grip_solver_iterations: 100
+grip_contact_erp: 0.8
+rest_margin: 5.0                 # mm: items this far beyond the plates' reach rest (static) until a moving body touches them
+wake_travel: 0.5                 # mm: an item moved this far from where it lay wakes the resting items it touches
+wake_check_time: 0.0005          # s between checks (a lifted item moves 0.1 mm in it); every substep costs ~25 % more wall

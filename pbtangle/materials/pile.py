@@ -6,19 +6,24 @@ to tunnel through another) and settles until every item is at rest.  Before each
 staple pick the rig runs a vibration motor for 10 s; here the box's shaking is
 applied as the equivalent fictitious force (a time-varying gravity on every item),
 which is exact for a rigidly translating frame and needs no moving static body.
+
+Herbs on an open area are instead re-formed before every pick (SPEC 3): poured into
+the scene's re-forming box, settled, tipped out onto the area and settled again
+(:func:`reform`).
 """
 
 from __future__ import annotations
 
 import math
 import os
+import time
 from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
 
 from pbtangle.config import SceneConfig, SimConfig
-from pbtangle.sim.scene import Container
+from pbtangle.sim.scene import Container, Scene
 from pbtangle.sim.world import World
 
 POUR_DROP = 0.012  # m above the pile top that each wave starts from
@@ -42,6 +47,7 @@ class Pile:
     container: Container
     bodies: list[int]
     masses: np.ndarray
+    formation: ReformResult | None = None  # how :func:`reform` made it (None: poured in place or rebuilt)
 
     @property
     def client(self):
@@ -142,6 +148,24 @@ class Pile:
 
 
 @dataclass(frozen=True)
+class ReformResult:
+    """What re-forming a pile took and left (times in s; lengths in m)."""
+
+    settled: bool  # at rest on the area at the end
+    escaped: int  # items not on the area at the end
+    left_in_box: int  # items still inside the box when it was taken away (they drop onto the area)
+    pour_time: float  # simulated: pouring into the box and settling there
+    tip_time: float  # simulated: turning the box and holding it until empty
+    settle_time: float  # simulated: settling on the area
+    pour_wall: float  # wall clock of the same three phases
+    tip_wall: float
+    settle_wall: float
+    footprint: tuple[float, float]  # x, y extent of every item's base and links
+    height: float  # highest point above the area's surface
+    max_speed: float  # fastest item point seen while tipping (a blow-up check)
+
+
+@dataclass(frozen=True)
 class PileSnapshot:
     """Poses (xyzw quaternions), velocities and masses of every item of a pile."""
 
@@ -215,4 +239,78 @@ def pour(world: World, container: Container, material, sim: SimConfig, rng: np.r
         world.step(world.steps_for(math.sqrt(2 * (POUR_DROP + material.size) / 9.81)))
         pile.settle(sim, bodies=wave, speed=LANDED_SPEED, max_time=0.3)
     pile.settle(sim)
+    return pile
+
+
+def item_points(client, body: int) -> np.ndarray:
+    """World positions of the base and every link frame of ``body``, (n, 3)."""
+    points = [client.getBasePositionAndOrientation(body)[0]]
+    links = client.getNumJoints(body)
+    if links:
+        points.extend(state[0] for state in client.getLinkStates(body, range(links)))
+    return np.array(points)
+
+
+def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.Generator) -> Pile:
+    """A fresh pile on the open area, made as the rig makes it (SPEC 3).
+
+    Pours ``material`` into the scene's re-forming box (standing upright above the
+    area), lets it settle, turns the box about its hinge at the scene's tip speed to
+    its tip angle and holds it there until nothing is left inside (or the hold time
+    runs out), parks the box under the floor, and lets the pile settle on the area.
+    The returned pile lives in ``scene.container`` (the area); its ``formation`` says
+    what it took, how many items escaped the area and how many were left in the box.
+    Everything random is drawn from ``rng``.
+    """
+    box = scene.reform
+    if box is None:
+        raise ValueError("this scene has no re-forming box (scene.kind must be open_area)")
+    client = world.client
+    box.place(client)
+
+    wall, start = time.perf_counter(), world.sim_time
+    poured = pour(world, box.container, material, sim, rng)
+    pour_wall, pour_time = time.perf_counter() - wall, world.sim_time - start
+
+    wall, start = time.perf_counter(), world.sim_time
+    pile = Pile(world, scene.container, poured.bodies, poured.masses)
+    fastest = 0.0
+
+    def held(body: int) -> bool:
+        return bool(np.any(box.inside(client, item_points(client, body))))
+
+    box.turn(client, box.tip_speed)
+    turning = world.steps_for(box.tip_angle / box.tip_speed)
+    for done in range(0, turning, CHECK_EVERY):
+        world.step(min(CHECK_EVERY, turning - done))
+        fastest = max(fastest, float(pile.speeds().max()))
+    box.drive(client, box.tip_angle)
+    hold_until = world.sim_time + box.hold_time
+    while world.sim_time < hold_until and any(held(b) for b in pile.bodies):
+        world.step(CHECK_EVERY)
+        fastest = max(fastest, float(pile.speeds().max()))
+    left = sum(held(b) for b in pile.bodies)
+    box.stow(client)
+    tip_wall, tip_time = time.perf_counter() - wall, world.sim_time - start
+
+    wall = time.perf_counter()
+    settled = pile.settle(sim)
+    settle_wall = time.perf_counter() - wall
+
+    points = np.concatenate([item_points(client, b) for b in pile.bodies])
+    extent = np.ptp(points[:, :2], axis=0)
+    pile.formation = ReformResult(
+        settled=settled.settled,
+        escaped=pile.escaped(),
+        left_in_box=int(left),
+        pour_time=pour_time,
+        tip_time=tip_time,
+        settle_time=settled.sim_time,
+        pour_wall=pour_wall,
+        tip_wall=tip_wall,
+        settle_wall=settle_wall,
+        footprint=(float(extent[0]), float(extent[1])),
+        height=pile.top_z() - scene.container.floor_z,
+        max_speed=max(fastest, settled.max_speed),
+    )
     return pile

@@ -1,0 +1,19 @@
+# @package _global_
+# E6, training picks of wild_rocket (one part of experiment=e6_mass_skill): GI and SnP at w = 20,30,40 mm.
+defaults:
+  - override /scene: herb_area
+  - override /material: wild_rocket
+  - override /strategy: gi
+
+experiment:
+  name: e6_mass_skill
+  stage: train
+
+trials: ${scaled:10}
+
+hydra:
+  mode: MULTIRUN
+  sweeper:
+    params:
+      strategy: gi,snp
+      gripper.aperture: 20,30,40

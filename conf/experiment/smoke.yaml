@@ -1,0 +1,20 @@
+# @package _global_
+# Every preset, shrunk: one trial per condition on small piles.  CI runs it
+# (tests/test_presets.py); a quick look before a long run:
+#   python -m pbtangle experiment=smoke
+experiment:
+  name: smoke
+  parts:
+    - run: e1_protrusions
+    - run: e2_protrusion_length
+    - run: e3_snp_consistency
+    - run: e4_collision_free
+    - run: e5_spread_direction
+    - run: e6_mass_skill
+    - run: e7_transfer
+      needs: [e6_wild_rocket_gi, e6_wild_rocket_snp]
+  part_overrides:
+    - material.pile_mass=3
+    - scene.vibration_sim_time=0.05
+trials_scale: 0.01
+models_dir: ${hydra:runtime.output_dir}/models

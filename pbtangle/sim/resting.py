@@ -1,0 +1,79 @@
+"""Items at rest, held still as static bodies until something moving touches them.
+
+A pick disturbs the few dozen staples around the plates; the other hundreds lie still
+in a settled pile, yet a full step solves all of their contacts (PHYSICS-NOTES.md: the
+step cost grows faster than the item count).  This is Bullet's sleeping, done per item
+instead of per contact island -- in a pile every item touches another, so the whole pile
+is one island that never sleeps while the plates are in it.
+
+A resting item gets zero mass (a static body: it neither moves nor costs solver work
+against other resting items) and is put to sleep.  After every step, the robot and every
+awake item that has moved more than ``wake_travel`` from where it lay wake the resting
+items they touch: those get their mass back and take part in the physics from that step
+on.  A disturbance therefore spreads through the pile exactly as far as it displaces
+things, and the set of awake items grows with it.  Travel, not speed, is the trigger:
+under the grip's stiff contact settings every item of a settled pile jitters at tens of
+mm/s while going nowhere, and a speed rule wakes the whole pile (measured: 457 of 600
+staples in one pick).  Only rigid (single-body) items can rest; jointed ones stay awake.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pybullet_utils.bullet_client import BulletClient
+
+
+class RestingItems:
+    """The resting subset of a pile's items, and the rule that wakes them."""
+
+    def __init__(self, client: BulletClient, items: list[int], movers: list[int], wake_travel: float, every: int = 1):
+        """``movers`` (the robot) always count as moving; the wake rule runs after every ``every``-th step."""
+        self.client = client
+        self.movers = list(movers)
+        self.wake_travel = wake_travel
+        self.every = every
+        self.calls = 0
+        self.resting: dict[int, tuple[float, list[float]]] = {}  # body -> mass and inertia to give back
+        self.rested_at = {body: self._position(body) for body in items}  # where each awake item lay
+        self.woken = 0
+
+    @property
+    def awake(self) -> list[int]:
+        return list(self.rested_at)
+
+    def _position(self, body: int) -> np.ndarray:
+        return np.array(self.client.getBasePositionAndOrientation(body)[0])
+
+    def rest(self, bodies) -> None:
+        """Hold ``bodies`` (rigid items of this pile) still until they are touched."""
+        for body in bodies:
+            if body in self.resting or self.client.getNumJoints(body) > 0:
+                continue
+            info = self.client.getDynamicsInfo(body, -1)
+            self.resting[body] = (info[0], list(info[2]))
+            self.client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+            self.client.changeDynamics(body, -1, mass=0.0)
+            self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_SLEEP)
+            del self.rested_at[body]
+
+    def wake(self, body: int) -> None:
+        mass, inertia = self.resting.pop(body)
+        self.client.changeDynamics(body, -1, mass=mass, localInertiaDiagonal=inertia)
+        self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_WAKE_UP)
+        self.rested_at[body] = self._position(body)
+        self.woken += 1
+
+    def moving(self) -> list[int]:
+        """The movers, and the awake items that have travelled more than ``wake_travel``."""
+        travelled = [b for b, start in self.rested_at.items() if np.linalg.norm(self._position(b) - start) > self.wake_travel]
+        return travelled + self.movers
+
+    def __call__(self) -> None:
+        """After a step: wake every resting item that a moving body touches."""
+        self.calls += 1
+        if not self.resting or self.calls % self.every:
+            return
+        for body in self.moving():
+            for contact in self.client.getContactPoints(bodyA=body):
+                if contact[2] in self.resting:
+                    self.wake(contact[2])

@@ -1,0 +1,80 @@
+"""Resting items stay put until a moving body touches them, then behave like any other."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pbtangle.config import SimConfig
+from pbtangle.materials.staples import StapleMaterial
+from pbtangle.sim.client import GRAVITY, physics_client
+from pbtangle.sim.resting import RestingItems
+from pbtangle.sim.world import World
+
+STAPLES = StapleMaterial(pile_mass=1.0)
+UPRIGHT = (0.0, 0.0, 0.0, 1.0)
+
+
+@pytest.fixture
+def world():
+    with physics_client(SimConfig()) as client:
+        client.createMultiBody(0, client.createCollisionShape(client.GEOM_PLANE))
+        yield World(client, SimConfig())
+
+
+def staples_at(world, *xyz, orientation=UPRIGHT):
+    return STAPLES.create_items(world.client, np.array(xyz, dtype=float), np.array([orientation] * len(xyz)))
+
+
+def height(world, body) -> float:
+    return world.client.getBasePositionAndOrientation(body)[0][2]
+
+
+def test_a_resting_item_holds_still_in_mid_air_and_falls_freely_once_woken(world):
+    (body,) = staples_at(world, (0.0, 0.0, 0.5))
+    resting = RestingItems(world.client, [body], movers=[], wake_travel=5e-4)
+    resting.rest([body])
+    world.step(100)
+    assert height(world, body) == pytest.approx(0.5, abs=1e-12)
+    resting.wake(body)
+    world.step(100)
+    # mass and gravity are back: a free fall of 0.1 s, integrated step by step
+    assert height(world, body) - 0.5 == pytest.approx(0.5 * GRAVITY * 0.1**2, rel=0.02)
+    assert world.client.getDynamicsInfo(body, -1)[0] == pytest.approx(STAPLES.item_mass)
+
+
+def test_an_item_that_travels_wakes_the_resting_item_it_lands_on(world):
+    below, above = staples_at(world, (0.0, 0.0, 0.3), (0.0, 0.0, 0.33))
+    resting = RestingItems(world.client, [below, above], movers=[], wake_travel=5e-4)
+    resting.rest([below])
+    for _ in range(150):  # 'above' falls 30 mm onto 'below', which hangs in the air at rest
+        world.step(1)
+        resting()
+    assert resting.woken == 1 and below in resting.awake
+    world.step(100)
+    assert height(world, below) < 0.29  # awake, it falls too
+
+
+def test_an_item_at_rest_beside_a_resting_one_wakes_nothing(world):
+    # two staples lying flat on the floor, 0.1 mm apart (inside the contact threshold): nothing travels
+    z = 0.5 * STAPLES.wire_width * 1e-3 + 1e-5
+    crown = STAPLES.crown * 1e-3
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    a, b = staples_at(world, (0.0, 0.0, z), (crown + 1e-4, 0.0, z), orientation=flat)
+    world.step(200)
+    resting = RestingItems(world.client, [a, b], movers=[], wake_travel=5e-4)
+    resting.rest([b])
+    for _ in range(200):
+        world.step(1)
+        resting()
+    assert resting.woken == 0 and resting.awake == [a]
+
+
+def test_only_every_nth_call_checks(world):
+    below, above = staples_at(world, (0.0, 0.0, 0.3), (0.0, 0.0, 0.31))
+    resting = RestingItems(world.client, [below, above], movers=[], wake_travel=5e-4, every=1000)
+    resting.rest([below])
+    for _ in range(150):
+        world.step(1)
+        resting()
+    assert resting.woken == 0

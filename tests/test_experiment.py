@@ -1,0 +1,40 @@
+"""The trial loop's choices that need no physics: pairing seeds and the job's aperture."""
+
+from __future__ import annotations
+
+import pytest
+
+from pbtangle.config import ConfigError, resolve
+from pbtangle.experiment import job_aperture, trial_seed
+from pbtangle.skill import make_model
+
+
+def test_paired_trials_share_their_seed_across_conditions(compose_config):
+    fp = resolve(compose_config(["strategy=fp"]))
+    snp = resolve(compose_config(["strategy=snp", "gripper.aperture=30"]))
+    assert trial_seed(fp, 3) == trial_seed(snp, 3)
+    assert trial_seed(fp, 3) != trial_seed(fp, 4)
+
+
+def test_unpaired_trials_draw_their_own_seed_per_condition(compose_config):
+    fp = resolve(compose_config(["strategy=fp", "paired=false"]))
+    snp = resolve(compose_config(["strategy=snp", "paired=false"]))
+    again = resolve(compose_config(["strategy=fp", "paired=false"]))
+    assert trial_seed(fp, 3) != trial_seed(snp, 3)
+    assert trial_seed(fp, 3) == trial_seed(again, 3)  # still reproducible
+
+
+def test_a_target_mass_takes_its_aperture_from_the_saved_model(compose_config, tmp_path):
+    model = make_model("linear").fit([20, 20, 40, 40, 60, 60], [1.0, 1.2, 2.0, 2.2, 3.0, 3.2], material="plastic_herb")
+    path = model.save(tmp_path / "m.json")
+    run = resolve(compose_config(["target_mass=2.1", f"skill.model={path}"]))
+    assert job_aperture(run) == pytest.approx(40.0, abs=0.5)
+    assert job_aperture(resolve(compose_config(["gripper.aperture=25"]))) == 25.0
+
+
+def test_a_target_mass_without_a_model_stops_naming_the_field(compose_config, tmp_path):
+    with pytest.raises(ConfigError, match="skill.model"):
+        resolve(compose_config(["target_mass=10"]))
+    run = resolve(compose_config(["target_mass=10", f"skill.model={tmp_path / 'missing.json'}"]))
+    with pytest.raises(ConfigError, match="skill.model: cannot read"):
+        job_aperture(run)

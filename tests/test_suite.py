@@ -1,0 +1,59 @@
+"""Experiments made of steps: child runs, model fits between them, and skips with reasons."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from pbtangle.config import resolve
+from pbtangle.skill import load_model
+from pbtangle.suite import SUITE_FILE, fit_part, run_suite
+from pbtangle.trial import TrialRecord
+
+COLUMNS = list(TrialRecord.__dataclass_fields__)
+
+
+def write_picks(directory, strategy, apertures, masses):
+    directory.mkdir(parents=True)
+    rows = [dict.fromkeys(COLUMNS) | {"trial": i, "strategy": strategy, "aperture_mm": w, "picked_mass_g": m,
+                                      "true_mass_g": m, "valid": True, "discarded": False, "seed": 0, "experiment": "e6_mass_skill",
+                                      "material": "plastic_herb", "protrusion_length_mm": 0.0, "pile_mass_g": 30.0}
+            for i, (w, m) in enumerate(zip(apertures, masses))]
+    pd.DataFrame(rows).to_csv(directory / "trials.csv", index=False)
+
+
+def test_a_fit_step_saves_the_model_of_the_picks_it_selects(tmp_path):
+    write_picks(tmp_path / "train" / "0_gi", "gi", [20, 20, 40, 40], [1.0, 1.2, 3.0, 3.2])
+    write_picks(tmp_path / "train" / "1_snp", "snp", [20, 20, 40, 40], [0.5, 0.7, 1.5, 1.7])
+    step = {"results": "train", "where": {"strategy": "snp"}, "model": "m_snp", "material": "plastic_herb"}
+    path = fit_part(step, tmp_path, tmp_path / "models", "linear")
+    model = load_model(path)
+    assert model.slope == pytest.approx(0.05) and model.material == "plastic_herb"
+
+
+def test_a_refused_fit_is_recorded_and_the_parts_needing_it_skip(compose_config, tmp_path):
+    write_picks(tmp_path / "train" / "0_gi", "gi", [20, 20, 40, 40], [3.0, 3.2, 1.0, 1.2])  # mass falls with w
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "m_gi.json").write_text("{}")  # a stale model from an earlier run must not be used
+    run = resolve(compose_config([f"models_dir={tmp_path / 'models'}"]))
+    parts = [
+        {"fit": {"results": "train", "where": {"strategy": "gi"}, "model": "m_gi", "material": "plastic_herb"}},
+        {"run": "e6_target_plastic_herb", "needs": ["m_gi"]},
+    ]
+    run_suite(run, parts, [], [], tmp_path)
+    outcomes = json.loads((tmp_path / SUITE_FILE).read_text())
+    assert [o["status"] for o in outcomes] == ["refused", "skipped"]
+    assert "increase" in outcomes[0]["reason"] and "m_gi" in outcomes[1]["reason"]
+    assert not (tmp_path / "e6_target_plastic_herb").exists()
+
+
+def test_a_run_step_is_the_preset_run_as_a_child_sweep(compose_config, tmp_path):
+    run = resolve(compose_config(["trials_scale=0.01", f"pile_cache={tmp_path / 'piles'}", f"models_dir={tmp_path / 'models'}"]))
+    tiny = ["material.pile_mass=1.5", "scene.vibration_sim_time=0.02", "hydra.sweeper.params={material.protrusion_length:'8,10'}"]
+    report = run_suite(run, [{"run": "e2_protrusion_length"}], [], tiny, tmp_path / "out")
+    files = sorted((tmp_path / "out" / "e2_protrusion_length").rglob("trials.csv"))
+    assert len(files) == 2
+    assert sorted(pd.concat(map(pd.read_csv, files))["protrusion_length_mm"]) == [8.0, 10.0]
+    assert report.exists() and "E2" in report.read_text()
