@@ -1,10 +1,11 @@
-"""Cost of forming a staple pile and of one fixed-point pick, and the pick's overhead.
+"""Cost of forming a staple pile and of fixed-point picks from it, and the picks' overhead.
 
-    python benchmarks/pick_cost.py --pile-mass 60 --picks 3
+    python benchmarks/pick_cost.py --pile-mass 60 --picks 5 [--cache runs/piles] [overrides...]
 
-Prints, per pick, wall time, time inside ``stepSimulation`` and their ratio (the
-overhead target of the throughput issue is <= 1.15), with the pile-formation time.
-Run it on an otherwise idle machine and compare ratios from one run only.
+Prints, per pick, the whole trial's wall time (rebuild, re-pack by vibration, pick,
+measure), the pick's wall time, the time inside ``stepSimulation`` and their ratio (the
+throughput issue's overhead target is <= 1.15), then the medians and picks per minute.
+Quote ratios from one run only: the machine is shared and its speed varies.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pile-mass", type=float, default=60.0, help="g of staples")
     parser.add_argument("--protrusion-length", type=float, default=10.0, help="mm")
-    parser.add_argument("--picks", type=int, default=3)
+    parser.add_argument("--picks", type=int, default=5)
+    parser.add_argument("--cache", type=Path, help="pile cache dir (default: a fresh temporary one, so the pour is timed)")
     parser.add_argument("overrides", nargs="*", help="extra Hydra overrides, e.g. sim.grip_substeps=4")
     args = parser.parse_args()
     register()
@@ -36,22 +38,25 @@ def main() -> None:
     run = resolve(cfg)
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     start = time.perf_counter()
-    snapshot, _ = settled_pile(run, material, cache=Path(tempfile.mkdtemp()))
-    print(f"pile: {len(snapshot.masses)} staples, formed in {time.perf_counter() - start:.1f} s wall")
-    ratios = []
+    snapshot, _ = settled_pile(run, material, cache=args.cache or Path(tempfile.mkdtemp()))
+    print(f"pile: {len(snapshot.masses)} staples, ready in {time.perf_counter() - start:.1f} s wall")
+    records = []
     for trial in range(args.picks):
-        began = time.perf_counter()
         record = one_trial(run, material, strategy, camera, snapshot, trial, "benchmark")
-        whole = time.perf_counter() - began
-        ratio = record.wall_s / record.physics_s
-        ratios.append(ratio)
+        records.append(record)
         print(
-            f"pick {trial}: {record.wall_s:.1f} s wall, {record.physics_s:.1f} s in physics steps, "
-            f"{record.sim_s:.3f} s simulated, wall/physics {ratio:.3f}; whole trial with rebuild and "
-            f"vibration {whole:.1f} s; lifted {record.n_lifted} "
-            f"({record.true_mass_g:.2f} g), max penetration {record.max_penetration_mm:.3f} mm"
+            f"pick {trial}: trial {record.trial_wall_s:.1f} s, pick {record.wall_s:.1f} s wall, "
+            f"{record.physics_s:.1f} s in physics steps (wall/physics {record.wall_s / record.physics_s:.3f}), "
+            f"{record.sim_s:.3f} s simulated; {record.awake_items} items awake ({record.woken_items} woken); "
+            f"lifted {record.n_lifted} ({record.true_mass_g:.2f} g), max penetration {record.max_penetration_mm:.3f} mm"
         )
-    print(f"median wall/physics over {len(ratios)} picks: {statistics.median(ratios):.3f}")
+    trial_s = statistics.median(r.trial_wall_s for r in records)
+    print(
+        f"median of {len(records)}: trial {trial_s:.1f} s ({60 / trial_s:.2f} picks/min), "
+        f"pick {statistics.median(r.wall_s for r in records):.1f} s, "
+        f"wall/physics {statistics.median(r.wall_s / r.physics_s for r in records):.3f} (pick), "
+        f"{statistics.median(r.trial_wall_s / r.trial_physics_s for r in records):.3f} (whole trial)"
+    )
 
 
 if __name__ == "__main__":

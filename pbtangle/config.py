@@ -85,6 +85,7 @@ class SimConfig:
     rest_margin: float | None = 5.0  # mm beyond the plates' reach where settled rigid items rest until touched; null: none rest
     wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
     wake_check_time: float = 5e-4  # s between checks of the wake rule
+    rest_after: float | None = 0.02  # s still, touching nothing that moves, before an awake item rests again; null: never
 
     def __post_init__(self) -> None:
         require(0.0 < self.time_step <= 0.01, "sim.time_step", f"{self.time_step} s must be in (0, 0.01]")
@@ -96,6 +97,7 @@ class SimConfig:
         require(self.rest_margin is None or self.rest_margin >= 0.0, "sim.rest_margin", "must be >= 0 mm, or null")
         require(self.wake_travel > 0.0, "sim.wake_travel", "must be positive")
         require(self.wake_check_time > 0.0, "sim.wake_check_time", "must be positive")
+        require(self.rest_after is None or self.rest_after > 0.0, "sim.rest_after", "must be positive, or null")
 
     @property
     def grip_refinement(self) -> Refinement:
@@ -220,11 +222,13 @@ class RunConfig:
     target_mass: float | None = None  # g: pick this much; the aperture comes from the skill model
     skill: SkillConfig = field(default_factory=SkillConfig)
     models_dir: str = "runs/models"  # where experiments save fitted picking models (E6) for others (E7)
+    sweep_limit: int | None = None  # suites: keep this many values of each sweep axis but strategy and material (smoke)
 
     def __post_init__(self) -> None:
         require(self.trials >= 1, "trials", f"{self.trials} must be at least 1")
         require(self.seed >= 0, "seed", f"{self.seed} must not be negative")
         require(self.trials_scale > 0.0, "trials_scale", f"{self.trials_scale} must be positive")
+        require(self.sweep_limit is None or self.sweep_limit >= 1, "sweep_limit", f"{self.sweep_limit} must be at least 1")
         require(self.target_mass is None or self.target_mass > 0.0, "target_mass", f"{self.target_mass} g must be positive")
         require(
             self.target_mass is None or self.skill.model is not None,

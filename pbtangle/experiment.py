@@ -1,16 +1,19 @@
 """The trial loop: seeds, worlds, progress, results written the moment they exist.
 
-Each trial runs in a fresh physics world rebuilt from the job's settled pile (see
-:meth:`Pile.rebuild`), is re-packed by a vibration drawn from its own seed, and is
-picked and measured.  Trials are therefore independent of their order: the same
-config and seed give the same rows, an interrupted run resumes where it stopped, and
-every condition of a sweep meets the very same piles (paired trials).
+Each trial's pile is prepared as the rig prepares it -- the job's settled staple pile
+re-packed by a vibration drawn from the trial's seed, or a herb pile tipped fresh out of
+the re-forming box -- and kept as a snapshot; the trial rebuilds it in a fresh physics
+world (see :meth:`Pile.rebuild`), looks, plans, picks and measures.  Trials are therefore
+independent of their order: the same config and seed give the same rows, an interrupted
+run resumes where it stopped, and with ``paired=true`` every condition of a sweep meets
+the very same piles.
 """
 
 from __future__ import annotations
 
 import contextlib
 import csv
+import dataclasses
 import hashlib
 import json
 import subprocess
@@ -26,12 +29,12 @@ from tqdm import tqdm
 
 import pbtangle
 from pbtangle.config import MM, ConfigError, RunConfig, build, resolve
-from pbtangle.materials.pile import Pile, PileSnapshot, pour
+from pbtangle.materials.pile import Pile, PileSnapshot, pour, reform
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.camera import CameraSpec, OverheadCamera
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import Robot
-from pbtangle.sim.scene import Container, Scene, build_scene, container_for
+from pbtangle.sim.scene import Container, Scene, build_scene, container_for, reform_geometry
 from pbtangle.sim.world import World
 from pbtangle.skill import SkillError, load_model
 from pbtangle.strategies import PickContext
@@ -40,7 +43,7 @@ from pbtangle.trial import TrialRecord, run_pick
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
 SNAPSHOT_FORMAT = 2  # bump when PileSnapshot changes, so old cached piles are not read
-PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "rest_margin", "wake_travel", "wake_check_time")
+PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "rest_margin", "wake_travel", "wake_check_time", "rest_after")
 
 
 @dataclass
@@ -141,22 +144,23 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
     cache = None if run.pile_cache is None else Path(run.pile_cache)
     started = time.perf_counter()
 
-    check_fits(material, container_for(run.scene))
-    snapshot, pile_wall = settled_pile(run, material, cache)
+    open_area = run.scene.kind == "open_area"
+    check_fits(material, reform_geometry(run.scene)[1] if open_area else container_for(run.scene))
+    snapshot, pile_wall = (None, 0.0) if open_area else settled_pile(run, material, cache)
     version = code_version()
     meta = {
         "config": OmegaConf.to_container(cfg, resolve=True),
         "seed": run.seed,
         "code_version": version,
         "pile_formation_wall_s": pile_wall,
-        "pile_items": int(len(snapshot.masses)),
+        "pile_items": material.item_count() if open_area else int(len(snapshot.masses)),
     }
     (output_dir / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str))  # there even if interrupted
     done = finished_trials(results)
     todo = [i for i in range(run.trials) if i not in done]
     for trial in tqdm(todo, desc=f"{strategy.name} {material.name}", unit="pick", disable=not progress):
         maps = output_dir / "maps" / f"trial{trial:04d}" if run.save_maps else None
-        record = one_trial(run, material, strategy, camera, snapshot, trial, experiment, maps)
+        record = one_trial(run, material, strategy, camera, snapshot, trial, experiment, maps, cache)
         append_row(results, record.as_row() | {"code_version": version})
     meta["total_wall_s"] = time.perf_counter() - started
     (output_dir / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str))
@@ -187,22 +191,49 @@ def trial_seed(run: RunConfig, trial: int) -> list[int]:
     return [run.seed, 1, trial, int(hashlib.sha256(condition.encode()).hexdigest()[:8], 16)]
 
 
+def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, cache: Path | None) -> PileSnapshot:
+    """Trial ``trial``'s pile as the rig prepares it, from the cache when it exists.
+
+    In the staple box the job's settled pile is re-packed by this trial's vibration; on
+    the open area a fresh pile is poured into the re-forming box and tipped out.  The
+    result depends on the trial's seed only (paired) or on the condition too, so the
+    conditions of a paired experiment form each trial's pile once and share it.
+    """
+    seed = trial_seed(run, trial)
+    path = None if cache is None else cache / f"{material.name}-{pile_key(run)}-trial-{'-'.join(map(str, seed))}.npz"
+    if path is not None and path.exists():
+        return PileSnapshot.load(path)
+    rng = np.random.default_rng([*seed, 0])
+    with stage(run) as st:
+        if st.scene.reform is not None:
+            pile = reform(st.world, st.scene, material, run.sim, rng)
+        else:
+            pile = Pile.rebuild(st.world, st.scene.container, material, base)
+            pile.vibrate(run.scene, run.sim, rng)
+        snapshot = pile.snapshot()
+    if path is not None:
+        snapshot.save(path)
+    return snapshot
+
+
 def one_trial(
     run: RunConfig,
     material,
     strategy,
     camera: CameraSpec,
-    snapshot: PileSnapshot,
+    base: PileSnapshot | None,
     trial: int,
     experiment: str,
     maps: Path | None = None,
+    cache: Path | None = None,
 ) -> TrialRecord:
-    """Trial ``trial``: rebuild the pile, re-pack it with this trial's vibration, look, plan, pick, measure."""
-    rng = np.random.default_rng(trial_seed(run, trial))
+    """Trial ``trial``: prepare its pile (see :func:`trial_pile`), look, plan, pick, measure."""
+    started = time.perf_counter()
+    snapshot = trial_pile(run, material, base, trial, cache)
+    rng = np.random.default_rng([*trial_seed(run, trial), 1])
     aperture_mm = job_aperture(run)
     with stage(run) as st:
         pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
-        pile.vibrate(run.scene, run.sim, rng)
         container = st.scene.container
         context = PickContext(
             area_centre=(float(container.centre[0]), float(container.centre[1])),
@@ -220,7 +251,7 @@ def one_trial(
             maps.parent.mkdir(parents=True, exist_ok=True)
             strategy.save_debug_maps(observation, maps)
         scale = ScaleModel.from_scene(run.scene, np.random.default_rng([run.seed, 2]))
-        return run_pick(
+        record = run_pick(
             run,
             st.robot,
             pile,
@@ -235,6 +266,8 @@ def one_trial(
             discard_empty=material.discard_empty,
             target_mass_g=run.target_mass,
         )
+        physics = st.world.physics_wall  # this world's steps; re-packing ran in its own (cached) world
+    return dataclasses.replace(record, trial_wall_s=time.perf_counter() - started, trial_physics_s=physics)
 
 
 def summary(frame: pd.DataFrame) -> str:

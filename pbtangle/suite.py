@@ -24,14 +24,17 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+from omegaconf import OmegaConf
 
 from pbtangle.config import ConfigError, RunConfig
 from pbtangle.experiment import TRIALS_FILE
 from pbtangle.report import write_report
+from pbtangle.sim.assets import resource_dir
 from pbtangle.skill import SkillError, make_model
 
 log = logging.getLogger("pbtangle")
 SUITE_FILE = "suite.json"  # what each part did: done, refused (a model fit) or skipped (and why)
+WHOLE_AXES = ("strategy", "material")  # a limited sweep still tries every method and material
 
 
 def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part_overrides: list[str], output: Path) -> Path:
@@ -43,6 +46,7 @@ def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part
         f"paired={str(run.paired).lower()}",
         f"models_dir={models_dir}",
         f"skill.kind={run.skill.kind}",
+        *([] if run.sweep_limit is None else [f"sweep_limit={run.sweep_limit}"]),
         *([] if run.pile_cache is None else [f"pile_cache={Path(run.pile_cache).resolve()}"]),
     ]
     own = {"experiment", *(s.split("=")[0] for s in shared)}
@@ -54,7 +58,8 @@ def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part
             if missing:
                 outcomes.append({"part": part["run"], "status": "skipped", "reason": f"no fitted model {', '.join(missing)}"})
             else:
-                run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed])
+                limited = [] if run.sweep_limit is None else limited_sweep(part["run"], run.sweep_limit)
+                run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed, *limited])
                 outcomes.append({"part": part["run"], "status": "done"})
         elif "fit" in part:
             try:
@@ -67,6 +72,15 @@ def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part
             raise ConfigError(f"experiment.parts: {part} is neither a 'run' nor a 'fit' step")
         (output / SUITE_FILE).write_text(json.dumps(outcomes, indent=2))
     return write_report(output)
+
+
+def limited_sweep(preset: str, limit: int) -> list[str]:
+    """Override of a preset's sweep keeping every strategy and material, and ``limit`` values of the other axes."""
+    params = OmegaConf.load(resource_dir("conf") / "experiment" / f"{preset}.yaml").get("hydra", {}).get("sweeper", {}).get("params")
+    if not params:
+        return []
+    kept = {k: str(v).split(",") if k in WHOLE_AXES else str(v).split(",")[:limit] for k, v in params.items()}
+    return ["hydra.sweeper.params={" + ",".join(f"{k}:'{','.join(v)}'" for k, v in kept.items()) + "}"]
 
 
 def run_part(preset: str, directory: Path, overrides: list[str]) -> None:

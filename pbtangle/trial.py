@@ -62,8 +62,8 @@ class TrialRecord:
     max_penetration_mm: float  # deepest plate-item overlap at any step of the pick
     hold_penetration_mm: float  # deepest plate overlap of a lifted item, at the reading
     max_item_overlap_mm: float
-    awake_items: int  # items the physics stepped by the end of the pick (the rest stayed at rest, untouched)
-    woken_items: int  # of them, resting items that a moving body woke during the pick
+    awake_items: int  # most items the physics stepped at once during the pick (the others rested)
+    woken_items: int  # times a moving body woke a resting item
     final_aperture_mm: float
     tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
     plate_force_n: float
@@ -73,9 +73,11 @@ class TrialRecord:
     spread_direction_deg: float | None
     spread_width_mm: float | None
     plan_note: str
-    wall_s: float
+    wall_s: float  # the pick, from above the pile to the reading
     sim_s: float
     physics_s: float
+    trial_wall_s: float = float("nan")  # the whole trial: rebuild, re-pack, look, plan, pick, measure
+    trial_physics_s: float = float("nan")  # of it, inside physics steps
 
     def as_row(self) -> dict:
         return asdict(self)
@@ -164,7 +166,9 @@ def run_pick(
     monitor = PenetrationMonitor(robot, pile.bodies)
     grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
     every = max(1, round(cfg.sim.wake_check_time / grip_step))
-    resting = RestingItems(robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every)
+    keep_awake = cfg.sim.rest_margin is None or cfg.sim.rest_after is None
+    rest_after = None if keep_awake else max(1, round(cfg.sim.rest_after / cfg.sim.wake_check_time))
+    resting = RestingItems(robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every, rest_after)
     if cfg.sim.rest_margin is not None:
         resting.rest(out_of_reach(pile, plan, robot.plates, cfg.sim.rest_margin * MM))
 
@@ -226,7 +230,7 @@ def run_pick(
         max_penetration_mm=monitor.worst / MM,
         hold_penetration_mm=lifted.worst_plate_overlap / MM,
         max_item_overlap_mm=lifted.worst_item_overlap / MM,
-        awake_items=len(resting.awake),
+        awake_items=resting.most_awake,
         woken_items=resting.woken,
         final_aperture_mm=final_aperture / MM,
         tip_height_mm=insertion_depth / MM,

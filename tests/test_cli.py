@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 TINY = ["material.pile_mass=1.5", "trials=2", "seed=4"]
-TIMING = ["wall_s", "sim_s", "physics_s"]
+TIMING = ["wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s"]
 
 
 def run_cli(tmp: Path, name: str, *overrides: str) -> subprocess.CompletedProcess:

@@ -27,7 +27,7 @@ from pbtangle.sim.assets import resource_dir
 CHEAP = ["material.pile_mass=1.5", "trials=1", "seed=4"]
 SWEEP = ["strategy=fp,random"]  # two jobs
 ONE_AT_A_TIME = ["hydra.sweeper.max_batch_size=1"]
-TIMING = ["wall_s", "sim_s", "physics_s"]
+TIMING = ["wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s"]
 HAVE_RAY = importlib.util.find_spec("hydra_plugins.hydra_ray_launcher") is not None
 
 

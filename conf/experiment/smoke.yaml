@@ -1,6 +1,7 @@
 # @package _global_
-# Every preset, shrunk: one trial per condition on small piles.  CI runs it
-# (tests/test_presets.py); a quick look before a long run:
+# Every preset, shrunk: one trial per condition, every strategy and material but at most
+# two values of the other sweep axes, on small piles.  CI runs it (tests/test_smoke.py);
+# a quick look before a long run:
 #   python -m pbtangle experiment=smoke
 experiment:
   name: smoke
@@ -14,7 +15,8 @@ experiment:
     - run: e7_transfer
       needs: [e6_wild_rocket_gi, e6_wild_rocket_snp]
   part_overrides:
-    - material.pile_mass=3
+    - material.pile_mass=1.5
     - scene.vibration_sim_time=0.05
 trials_scale: 0.01
+sweep_limit: 2
 models_dir: ${hydra:runtime.output_dir}/models

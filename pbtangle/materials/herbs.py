@@ -226,6 +226,15 @@ class HerbMaterial:
         return 2 * max(self._reach(s) for s in self._pile_strands)
 
     @property
+    def footprint(self) -> tuple[float, float]:
+        """m (length, width): a box centred on the base that holds any straight strand of the pile lying
+        with its stem horizontal, whatever its turn about the stem (the width is also its height).
+
+        A pour lays strands side by side by this (:func:`pbtangle.materials.pile.lying_slots`).
+        """
+        return tuple(2 * max(extent) for extent in zip(*(self._extents(s) for s in self._pile_strands)))
+
+    @property
     def thinnest_feature(self) -> float:
         """m: the thinner of stem and protrusions, the scale of an acceptable overlap."""
         stem = 2 * self.stem_radius
@@ -333,6 +342,16 @@ class HerbMaterial:
             radial = self.stem_radius * MM + length * math.sin(tilt) + self._protrusion_across * MM / 2
             reach = max(reach, math.hypot(radial, z + length * math.cos(tilt)))
         return reach
+
+    def _extents(self, strand: Strand) -> tuple[float, float]:
+        """m from the base centre to the farthest point of the straight strand along the stem and away from it."""
+        _, _, low = self._stem_layout(strand)
+        along, radial = max(-low, low + strand.stem_length), self.stem_radius * MM
+        tilt, across = math.radians(self.protrusion_angle), self._protrusion_across * MM / 2
+        for z, _, length in self._roots(strand, low):
+            along = max(along, abs(z + length * math.cos(tilt)) + across)
+            radial = max(radial, self.stem_radius * MM + length * math.sin(tilt) + across)
+        return along, radial
 
     # --- bodies -----------------------------------------------------------------------
 

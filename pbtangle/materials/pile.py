@@ -2,10 +2,16 @@
 
 A pile is poured once from seeded random poses in waves (one layer of items at a
 time, dropped from just above the pile so that a thin wire never falls fast enough
-to tunnel through another) and settles until every item is at rest.  Before each
-staple pick the rig runs a vibration motor for 10 s; here the box's shaking is
-applied as the equivalent fictitious force (a time-varying gravity on every item),
-which is exact for a rigidly translating frame and needs no moving static body.
+to tunnel through another) and settles until every item is at rest.  Compact items
+(staples) fall in random orientations on a grid spaced by their largest extent;
+elongated items (herb strands: a material with a ``footprint``) fall lying down,
+side by side across the box and along its long side, so that a wave holds several
+of them instead of one (:func:`lying_slots`).
+
+Before each staple pick the rig runs a vibration motor for 10 s; here the box's
+shaking is applied as the equivalent fictitious force (a time-varying gravity on
+every item), which is exact for a rigidly translating frame and needs no moving
+static body.
 
 Herbs on an open area are instead re-formed before every pick (SPEC 3): poured into
 the scene's re-forming box, settled, tipped out onto the area and settled again
@@ -28,6 +34,7 @@ from pbtangle.sim.world import World
 
 POUR_DROP = 0.012  # m above the pile top that each wave starts from
 POUR_GAP = 0.002  # m between neighbouring items of a wave
+POUR_YAW_JITTER = math.radians(3.0)  # rad: lying items turn at most this far off the box's long side
 LANDED_SPEED = 0.05  # m/s: a wave has landed when its items are this slow
 CHECK_EVERY = 10  # steps between velocity checks while settling
 
@@ -223,20 +230,109 @@ def wave_grid(container: Container, item_size: float) -> np.ndarray:
     return np.array([(x, y) for x in xs for y in ys])
 
 
+@dataclass(frozen=True)
+class LyingSlots:
+    """Where a wave of elongated items lies: along one axis of the box, side by side across it."""
+
+    along: int  # 0: the items' long axis follows the box's x, 1: its y
+    offsets: np.ndarray  # m, slot centres across, relative to the box centre (one wave's worth)
+    yaw_jitter: float  # rad an item may turn off the axis about the vertical
+    slack_along: float  # m the items can shift along without leaving the box
+    slack_across: float  # m the whole row can shift across
+    height: float  # m, the lying item's vertical extent (its footprint width)
+
+
+def lying_slots(container: Container, footprint: tuple[float, float]) -> LyingSlots | None:
+    """Slots for items of ``footprint`` (length, width) lying along the container's long side.
+
+    ``footprint`` is a box centred on the item's origin that holds the item with its own
+    z axis horizontal, at any turn about that axis.  As many slots as fit straight items
+    across the box, ``POUR_GAP`` from each other and the walls; each slot holds the box
+    turned by up to the returned ``yaw_jitter`` about the vertical (``POUR_YAW_JITTER``,
+    or less where that would cost a slot).  None when the item does not fit along the long side.
+    """
+    length, width = footprint
+    along = 0 if container.inner[0] >= container.inner[1] else 1
+    room_along, room_across = container.inner[along] - 2 * POUR_GAP, container.inner[1 - along] - 2 * POUR_GAP
+    if length > room_along or width > room_across:
+        return None
+    count = int(math.floor((room_across - width) / (width + POUR_GAP))) + 1
+    widest = (room_across - (count - 1) * POUR_GAP) / count  # a slot's room across
+    jitter = min(POUR_YAW_JITTER, math.asin(min(1.0, (widest - width) / length)), math.asin(min(1.0, (room_along - length) / width)))
+    span_along = length * math.cos(jitter) + width * math.sin(jitter)
+    span_across = length * math.sin(jitter) + width * math.cos(jitter)
+    pitch = span_across + POUR_GAP
+    offsets = (np.arange(count) - (count - 1) / 2) * pitch
+    return LyingSlots(along, offsets, jitter, max(0.0, room_along - span_along), max(0.0, room_across - (count * pitch - POUR_GAP)), width)
+
+
+def quaternion_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of (n, 4) xyzw quaternions: the rotation b, then a."""
+    ax, ay, az, aw = a.T
+    bx, by, bz, bw = b.T
+    return np.column_stack(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ]
+    )
+
+
+def lying_orientations(rng: np.random.Generator, count: int, along: int, jitter: float) -> np.ndarray:
+    """xyzw that lay an item's z axis along the box's x (``along`` 0) or y, either way round.
+
+    Random turn about the item's own axis, random flip end for end, and a random yaw
+    of up to ``jitter`` off the axis.
+    """
+    roll = rng.uniform(0, 2 * math.pi, count)
+    yaw = along * math.pi / 2 + math.pi * rng.integers(0, 2, count) + rng.uniform(-jitter, jitter, count)
+    zeros, half = np.zeros(count), math.sqrt(0.5)
+    spin = np.column_stack([zeros, zeros, np.sin(roll / 2), np.cos(roll / 2)])  # about the item's own z
+    lay = np.tile([0.0, half, 0.0, half], (count, 1))  # z to x: a quarter turn about y
+    turn = np.column_stack([zeros, zeros, np.sin(yaw / 2), np.cos(yaw / 2)])
+    return quaternion_product(turn, quaternion_product(lay, spin))
+
+
+def lying_wave(container: Container, slots: LyingSlots, rng: np.random.Generator, count: int, base: float):
+    """Positions and orientations of ``count`` items lying in randomly chosen slots, their bottom at ``base``."""
+    chosen = slots.offsets[rng.permutation(len(slots.offsets))[:count]]
+    across = chosen + rng.uniform(-slots.slack_across / 2, slots.slack_across / 2)
+    along = rng.uniform(-slots.slack_along / 2, slots.slack_along / 2, count)
+    xy = np.column_stack([along, across] if slots.along == 0 else [across, along]) + container.centre[:2]
+    xyz = np.column_stack([xy, np.full(count, base + slots.height / 2)])
+    return xyz, lying_orientations(rng, count, slots.along, slots.yaw_jitter)
+
+
 def pour(world: World, container: Container, material, sim: SimConfig, rng: np.random.Generator) -> Pile:
-    """Pour ``material.item_count()`` items into ``container`` in waves and let them settle."""
+    """Pour ``material.item_count()`` items into ``container`` in waves and let them settle.
+
+    Items with a ``footprint`` that fit lying along the box fall lying (:func:`lying_slots`);
+    the others fall in random orientations on :func:`wave_grid`.
+    """
     total = material.item_count()
     grid = wave_grid(container, material.size)
+    footprint = getattr(material, "footprint", None)
+    slots = None if footprint is None else lying_slots(container, footprint)
+    if slots is not None and len(slots.offsets) < len(grid):
+        slots = None  # the grid holds more of them (a short item in a large box)
     pile = Pile(world, container, [], material.item_masses(total))
     jitter = 0.25 * POUR_GAP
     while len(pile.bodies) < total:
-        count = min(len(grid), total - len(pile.bodies))
-        chosen = grid[rng.permutation(len(grid))[:count]]
-        base = (pile.top_z() if pile.bodies else container.floor_z) + POUR_DROP
-        xyz = np.column_stack([chosen + rng.uniform(-jitter, jitter, size=chosen.shape), np.full(count, base + material.size / 2)])
-        wave = material.create_items(world.client, xyz, random_orientations(rng, count))
+        if slots is None:
+            count = min(len(grid), total - len(pile.bodies))
+            chosen = grid[rng.permutation(len(grid))[:count]]
+            base = (pile.top_z() if pile.bodies else container.floor_z) + POUR_DROP
+            xyz = np.column_stack([chosen + rng.uniform(-jitter, jitter, size=chosen.shape), np.full(count, base + material.size / 2)])
+            orientations, height = random_orientations(rng, count), material.size
+        else:
+            count = min(len(slots.offsets), total - len(pile.bodies))
+            base = (pile.top_z() if pile.bodies else container.floor_z) + POUR_DROP
+            (xyz, orientations), height = lying_wave(container, slots, rng, count, base), slots.height
+        wave = material.create_items(world.client, xyz, orientations)
         pile.bodies.extend(wave)
-        world.step(world.steps_for(math.sqrt(2 * (POUR_DROP + material.size) / 9.81)))
+        world.step(world.steps_for(math.sqrt(2 * (POUR_DROP + height) / 9.81)))
         pile.settle(sim, bodies=wave, speed=LANDED_SPEED, max_time=0.3)
     pile.settle(sim)
     return pile

@@ -11,7 +11,9 @@ against other resting items) and is put to sleep.  After every step, the robot a
 awake item that has moved more than ``wake_travel`` from where it lay wake the resting
 items they touch: those get their mass back and take part in the physics from that step
 on.  A disturbance therefore spreads through the pile exactly as far as it displaces
-things, and the set of awake items grows with it.  Travel, not speed, is the trigger:
+things, and the set of awake items grows with it; items that have come to rest again,
+touching nothing that moves, rest again (optional, ``rest_after``), so the set also
+shrinks once the plates have passed.  Travel, not speed, is the trigger:
 under the grip's stiff contact settings every item of a settled pile jitters at tens of
 mm/s while going nowhere, and a speed rule wakes the whole pile (measured: 457 of 600
 staples in one pick).  Only rigid (single-body) items can rest; jointed ones stay awake.
@@ -26,16 +28,32 @@ from pybullet_utils.bullet_client import BulletClient
 class RestingItems:
     """The resting subset of a pile's items, and the rule that wakes them."""
 
-    def __init__(self, client: BulletClient, items: list[int], movers: list[int], wake_travel: float, every: int = 1):
-        """``movers`` (the robot) always count as moving; the wake rule runs after every ``every``-th step."""
+    def __init__(
+        self,
+        client: BulletClient,
+        items: list[int],
+        movers: list[int],
+        wake_travel: float,
+        every: int = 1,
+        rest_after: int | None = None,
+    ):
+        """``movers`` (the robot) always count as moving; the rules run after every ``every``-th step.
+
+        With ``rest_after``, an awake item that has stayed within a fifth of ``wake_travel``
+        of one place for that many checks, touching nothing that moves, rests again.
+        """
         self.client = client
         self.movers = list(movers)
         self.wake_travel = wake_travel
         self.every = every
+        self.rest_after = rest_after
         self.calls = 0
+        self.checks = 0
         self.resting: dict[int, tuple[float, list[float]]] = {}  # body -> mass and inertia to give back
         self.rested_at = {body: self._position(body) for body in items}  # where each awake item lay
+        self.still_since: dict[int, tuple[np.ndarray, int]] = {}  # awake item -> where it has stayed, since which check
         self.woken = 0
+        self.most_awake = len(self.rested_at)
 
     @property
     def awake(self) -> list[int]:
@@ -55,6 +73,7 @@ class RestingItems:
             self.client.changeDynamics(body, -1, mass=0.0)
             self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_SLEEP)
             del self.rested_at[body]
+            self.still_since.pop(body, None)
 
     def wake(self, body: int) -> None:
         mass, inertia = self.resting.pop(body)
@@ -62,18 +81,31 @@ class RestingItems:
         self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_WAKE_UP)
         self.rested_at[body] = self._position(body)
         self.woken += 1
-
-    def moving(self) -> list[int]:
-        """The movers, and the awake items that have travelled more than ``wake_travel``."""
-        travelled = [b for b, start in self.rested_at.items() if np.linalg.norm(self._position(b) - start) > self.wake_travel]
-        return travelled + self.movers
+        self.most_awake = max(self.most_awake, len(self.rested_at))
 
     def __call__(self) -> None:
-        """After a step: wake every resting item that a moving body touches."""
+        """After a step: wake every resting item that a moving body touches; rest the still ones again."""
         self.calls += 1
-        if not self.resting or self.calls % self.every:
+        if self.calls % self.every or not (self.resting or self.rest_after is not None):
             return
-        for body in self.moving():
+        self.checks += 1
+        positions = {b: self._position(b) for b in self.rested_at}
+        moving = [b for b, p in positions.items() if np.linalg.norm(p - self.rested_at[b]) > self.wake_travel]
+        touched = set()
+        for body in moving + self.movers:
             for contact in self.client.getContactPoints(bodyA=body):
+                touched.add(contact[2])
                 if contact[2] in self.resting:
                     self.wake(contact[2])
+        if self.rest_after is not None:
+            self._rest_still(positions, touched)
+
+    def _rest_still(self, positions: dict[int, np.ndarray], touched: set[int]) -> None:
+        for body, position in positions.items():
+            anchor, since = self.still_since.get(body, (position, self.checks))
+            if np.linalg.norm(position - anchor) > 0.2 * self.wake_travel or body in touched:
+                self.still_since[body] = (position, self.checks)
+            elif self.checks - since >= self.rest_after:
+                self.rest([body])
+            else:
+                self.still_since.setdefault(body, (anchor, since))

@@ -78,3 +78,22 @@ def test_only_every_nth_call_checks(world):
         world.step(1)
         resting()
     assert resting.woken == 0
+
+
+def test_an_item_that_has_come_to_rest_rests_again_unless_a_mover_touches_it(world):
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    z = 0.5 * STAPLES.wire_width * 1e-3 + 2e-3  # 2 mm above the floor: it falls, lands and lies still
+    (falling,) = staples_at(world, (0.0, 0.0, z), orientation=flat)
+    resting = RestingItems(world.client, [falling], movers=[], wake_travel=5e-4, rest_after=50)
+    for _ in range(300):
+        world.step(1)
+        resting()
+    assert resting.awake == [] and world.client.getDynamicsInfo(falling, -1)[0] == 0.0
+
+    (held,) = staples_at(world, (0.05, 0.0, z - 2e-3 + 1e-5), orientation=flat)
+    floor = 0  # the plane: a mover touching the item keeps it awake however still it lies
+    resting = RestingItems(world.client, [held], movers=[floor], wake_travel=5e-4, rest_after=50)
+    for _ in range(300):
+        world.step(1)
+        resting()
+    assert resting.awake == [held]
