@@ -53,7 +53,7 @@ class RestingItems:
         self.rested_at = {body: self._position(body) for body in items}  # where each awake item lay
         self.still_since: dict[int, tuple[np.ndarray, int]] = {}  # awake item -> where it has stayed, since which check
         self.woken = 0
-        self.most_awake = len(self.rested_at)
+        self.most_awake = 0  # the most items awake at any check
 
     @property
     def awake(self) -> list[int]:
@@ -81,7 +81,6 @@ class RestingItems:
         self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_WAKE_UP)
         self.rested_at[body] = self._position(body)
         self.woken += 1
-        self.most_awake = max(self.most_awake, len(self.rested_at))
 
     def __call__(self) -> None:
         """After a step: wake every resting item that a moving body touches; rest the still ones again."""
@@ -89,6 +88,7 @@ class RestingItems:
         if self.calls % self.every or not (self.resting or self.rest_after is not None):
             return
         self.checks += 1
+        self.most_awake = max(self.most_awake, len(self.rested_at))
         positions = {b: self._position(b) for b in self.rested_at}
         moving = [b for b, p in positions.items() if np.linalg.norm(p - self.rested_at[b]) > self.wake_travel]
         touched = set()
@@ -97,6 +97,7 @@ class RestingItems:
                 touched.add(contact[2])
                 if contact[2] in self.resting:
                     self.wake(contact[2])
+        self.most_awake = max(self.most_awake, len(self.rested_at))
         if self.rest_after is not None:
             self._rest_still(positions, touched)
 

@@ -97,3 +97,12 @@ def test_an_item_that_has_come_to_rest_rests_again_unless_a_mover_touches_it(wor
         world.step(1)
         resting()
     assert resting.awake == [held]
+
+
+def test_the_most_awake_count_ignores_the_items_rested_before_the_first_check(world):
+    bodies = staples_at(world, (0.0, 0.0, 0.3), (0.05, 0.0, 0.3), (0.1, 0.0, 0.3))
+    resting = RestingItems(world.client, bodies, movers=[], wake_travel=5e-4)
+    resting.rest(bodies[1:])
+    world.step(1)
+    resting()
+    assert resting.most_awake == 1
