@@ -42,7 +42,7 @@ from pbtangle.trial import TrialRecord, run_pick
 
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
-SNAPSHOT_FORMAT = 2  # bump when PileSnapshot changes, so old cached piles are not read
+SNAPSHOT_FORMAT = 3  # bump when PileSnapshot or the way piles form changes (3: herbs poured lying), so old caches are not read
 PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "rest_margin", "wake_travel", "wake_check_time", "rest_after")
 
 
@@ -191,8 +191,8 @@ def trial_seed(run: RunConfig, trial: int) -> list[int]:
     return [run.seed, 1, trial, int(hashlib.sha256(condition.encode()).hexdigest()[:8], 16)]
 
 
-def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, cache: Path | None) -> PileSnapshot:
-    """Trial ``trial``'s pile as the rig prepares it, from the cache when it exists.
+def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, cache: Path | None) -> tuple[PileSnapshot, float]:
+    """Trial ``trial``'s pile as the rig prepares it (from the cache when it exists), and the physics wall time it took.
 
     In the staple box the job's settled pile is re-packed by this trial's vibration; on
     the open area a fresh pile is poured into the re-forming box and tipped out.  The
@@ -202,7 +202,7 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
     seed = trial_seed(run, trial)
     path = None if cache is None else cache / f"{material.name}-{pile_key(run)}-trial-{'-'.join(map(str, seed))}.npz"
     if path is not None and path.exists():
-        return PileSnapshot.load(path)
+        return PileSnapshot.load(path), 0.0
     rng = np.random.default_rng([*seed, 0])
     with stage(run) as st:
         if st.scene.reform is not None:
@@ -210,10 +210,10 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
         else:
             pile = Pile.rebuild(st.world, st.scene.container, material, base)
             pile.vibrate(run.scene, run.sim, rng)
-        snapshot = pile.snapshot()
+        snapshot, physics = pile.snapshot(), st.world.physics_wall
     if path is not None:
         snapshot.save(path)
-    return snapshot
+    return snapshot, physics
 
 
 def one_trial(
@@ -229,7 +229,7 @@ def one_trial(
 ) -> TrialRecord:
     """Trial ``trial``: prepare its pile (see :func:`trial_pile`), look, plan, pick, measure."""
     started = time.perf_counter()
-    snapshot = trial_pile(run, material, base, trial, cache)
+    snapshot, preparing = trial_pile(run, material, base, trial, cache)
     rng = np.random.default_rng([*trial_seed(run, trial), 1])
     aperture_mm = job_aperture(run)
     with stage(run) as st:
@@ -266,7 +266,7 @@ def one_trial(
             discard_empty=material.discard_empty,
             target_mass_g=run.target_mass,
         )
-        physics = st.world.physics_wall  # this world's steps; re-packing ran in its own (cached) world
+        physics = preparing + st.world.physics_wall
     return dataclasses.replace(record, trial_wall_s=time.perf_counter() - started, trial_physics_s=physics)
 
 

@@ -346,6 +346,9 @@ def mean_difference(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     return np.mean(b, axis=axis) - np.mean(a, axis=axis)
 
 
+PILE_COLUMNS = ("material", "protrusion_length_mm", "pile_mass_g")  # what shapes a pile, as trials.csv records it
+
+
 def matched_values(a: pd.DataFrame, b: pd.DataFrame, measure: str) -> tuple[np.ndarray, np.ndarray] | None:
     """The measure on the trials both conditions ran on the same pile (trial index and seed), or None if ambiguous."""
     keys = ["trial", "seed"]
@@ -353,6 +356,11 @@ def matched_values(a: pd.DataFrame, b: pd.DataFrame, measure: str) -> tuple[np.n
         return None
     pairs = a[[*keys, measure]].merge(b[[*keys, measure]], on=keys, suffixes=("_a", "_b"))
     return pairs[f"{measure}_a"].to_numpy(), pairs[f"{measure}_b"].to_numpy()
+
+
+def same_piles(a: pd.DataFrame, b: pd.DataFrame) -> bool:
+    """Whether two conditions picked from the same piles: one material, protrusion length and pile mass between them."""
+    return all(pd.concat([a[c], b[c]]).nunique(dropna=False) == 1 for c in PILE_COLUMNS)
 
 
 def comparisons(trials: pd.DataFrame, layout: Layout) -> pd.DataFrame:
@@ -367,7 +375,7 @@ def comparisons(trials: pd.DataFrame, layout: Layout) -> pd.DataFrame:
             for first, second in combinations(levels, 2):
                 a = group[equals(group[factor], first) & group["kept"]]
                 b = group[equals(group[factor], second) & group["kept"]]
-                paired = len(a) > 0 and len(b) > 0 and a["paired"].all() and b["paired"].all()
+                paired = len(a) > 0 and len(b) > 0 and a["paired"].all() and b["paired"].all() and same_piles(a, b)
                 matched = matched_values(a, b, layout.measure) if paired else None
                 result = compare_samples(a[layout.measure], b[layout.measure], matched)
                 context = ", ".join(named(f, v) for f, v in zip(others, key))

@@ -16,6 +16,7 @@ from omegaconf import OmegaConf
 from scipy import stats
 
 from pbtangle.report import (
+    Layout,
     LAYOUTS,
     ReportCallback,
     ReportError,
@@ -146,6 +147,13 @@ def test_comparisons_pair_fp_with_snp_at_each_pl_and_use_matched_trials(e3_repor
     assert first["difference"] == pytest.approx(2.2 - 3.0)
     assert first["n_pairs"] == 5 and 0.0 < first["wilcoxon_p"] <= 1.0
     assert first["levene_p"] < 0.05  # s.d. 1.58 against 0.16
+
+
+def test_conditions_on_different_piles_are_never_matched(tmp_path):
+    # within one strategy, l = 6 and l = 10 mm are different staples, so different piles, even when paired
+    layout = Layout(title="by PL", rows=("strategy",), columns="protrusion_length_mm")
+    compared = comparisons(load_results(e3_sweep(tmp_path)).trials, layout)
+    assert len(compared) == 2 and (compared["n_pairs"] == 0).all() and compared["wilcoxon_p"].isna().all()
 
 
 def test_unpaired_runs_get_no_wilcoxon(tmp_path):

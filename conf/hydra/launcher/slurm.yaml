@@ -13,9 +13,10 @@ nodes: 1
 # GB per job. A job on a 1.5 g pile peaks at ~200 MB RSS; the 60 g pile (~600 bodies) was
 # not measured here, and 2 GB is meant as ample headroom. Raise it if Slurm reports OOM.
 mem_gb: 2
-# Minutes per job: the pile's pour plus all `trials` picks. A full-pile pick took 5-14 min
-# on a 2-core machine (README: Cost today), so 60 fits the default trials=1; allow ~15 min a
-# pick for more, e.g. trials=10 -> hydra.launcher.timeout_min=180.
+# Minutes per job: the pile's pour plus all `trials` picks. A 60 g staple trial takes
+# ~1-1.5 min and a 30 g herb trial ~10 min on one core (README: Cost today), so 60 fits
+# dozens of staple trials; raise it for herbs, e.g. trials=10 -> hydra.launcher.timeout_min=180.
+timeout_min=180.
 timeout_min: 60
 # Jobs of the array running at once.
 array_parallelism: 64
