@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 import pytest
 
@@ -10,34 +12,42 @@ from pbtangle.experiment import stage
 from pbtangle.materials.pile import pour
 from pbtangle.materials.staples import StapleMaterial
 from pbtangle.scale import ScaleModel
-from pbtangle.strategies import FixedPoint, PickContext
-from pbtangle.trial import HOLD_PENETRATION_BOUND, lifted_items, run_pick
+from pbtangle.sim.robot import PlateGeometry
+from pbtangle.strategies import FixedPoint, PickContext, PickPlan
+from pbtangle.trial import HOLD_PENETRATION_BOUND, lifted_items, out_of_reach, run_pick
 
 SMALL_BOX = SceneConfig(name="small_box", box_inner=[40.0, 40.0, 20.0])
 STAPLES = StapleMaterial(pile_mass=3.0)
 RUN = RunConfig(scene=SMALL_BOX, robot=RobotConfig(name="sawyer_actobotics"), sim=SimConfig(), gripper=GripperConfig(aperture=30.0))
 
 
+LIFTING_SEEDS = (3, 5, 6, 9)  # piles whose centre pick lifts staples (most small-pile picks lift none)
+
+
 @pytest.fixture(scope="module")
 def picked():
-    with stage(RUN) as st:
-        world, scene, robot = st.world, st.scene, st.robot
-        centre = scene.container.centre
-        rng = np.random.default_rng(2)
-        pile = pour(world, scene.container, STAPLES, RUN.sim, rng)
-        context = PickContext((centre[0], centre[1]), (0.04, 0.04), RUN.gripper.aperture_m, robot.plates.max_aperture, rng)
-        plan = FixedPoint().plan(None, context)
-        scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
-        record = run_pick(
-            RUN, robot, pile, plan, scale, rng, experiment="test", trial=0, seed=2,
-            material=STAPLES, strategy_name="fp", discard_empty=True,
-        )
-        yield record, robot, pile
+    """The first of ``LIFTING_SEEDS`` whose pick lifts something, with its world still open."""
+    with contextlib.ExitStack() as worlds:
+        for seed in LIFTING_SEEDS:
+            st = worlds.enter_context(stage(RUN))
+            centre = st.scene.container.centre
+            rng = np.random.default_rng(seed)
+            pile = pour(st.world, st.scene.container, STAPLES, RUN.sim, rng)
+            context = PickContext((centre[0], centre[1]), (0.04, 0.04), RUN.gripper.aperture_m, st.robot.plates.max_aperture, rng)
+            plan = FixedPoint().plan(None, context)
+            scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
+            record = run_pick(
+                RUN, st.robot, pile, plan, scale, rng, experiment="test", trial=0, seed=seed,
+                material=STAPLES, strategy_name="fp", discard_empty=True,
+            )
+            if record.n_lifted:
+                break
+        yield record, st.robot, pile
 
 
 def test_pick_lifts_whole_staples_and_weighs_exactly_them(picked):
     record, _, _ = picked
-    assert record.n_lifted >= 1, "this seed's pick must lift something for the test to mean anything"
+    assert record.n_lifted >= 1, f"no pick from seeds {LIFTING_SEEDS} lifted anything: the test means nothing"
     assert record.true_mass_g == pytest.approx(record.n_lifted * STAPLES.item_mass * 1e3, rel=1e-9)
     assert record.picked_mass_g == pytest.approx(record.true_mass_g, abs=1e-5)
     assert record.n_between + record.n_entangled == record.n_lifted
@@ -61,3 +71,21 @@ def test_an_item_carried_inside_a_plate_is_caught(picked):
     robot.client.performCollisionDetection()
     caught = lifted_items(robot, pile, pile.container.floor_z + 0.01)
     assert caught.worst_plate_overlap > HOLD_PENETRATION_BOUND * STAPLES.thinnest_feature
+
+
+def test_only_items_beyond_the_plates_reach_and_margin_rest():
+    class Items:  # items on a line along the opening direction and one beside the plates
+        bodies = [1, 2, 3, 4]
+
+        @staticmethod
+        def positions():
+            return np.array([[0.0, 0.0, 0.0], [0.030, 0.0, 0.0], [0.040, 0.0, 0.0], [0.0, 0.020, 0.0]])
+
+    plates = PlateGeometry(thickness=0.003, width=0.025, length=0.04, max_aperture=0.07112)
+    plan = PickPlan(x=0.0, y=0.0, yaw=0.0, aperture=0.04)
+    # reach along the opening: 20 mm half-aperture + 3 mm plate + 5 mm margin = 28 mm; across: 12.5 + 5 mm
+    assert out_of_reach(Items, plan, plates, margin=0.005) == [2, 3, 4]
+    spread = PickPlan(x=0.0, y=0.0, yaw=0.0, aperture=0.04, spread_width=0.07112)  # reach 35.6 + 3 + 5 = 43.6 mm
+    assert out_of_reach(Items, spread, plates, margin=0.005) == [4]
+    turned = PickPlan(x=0.0, y=0.0, yaw=np.pi / 2, aperture=0.04)  # opening along y now
+    assert out_of_reach(Items, turned, plates, margin=0.005) == [2, 3]

@@ -16,7 +16,6 @@ mem_gb: 2
 # Minutes per job: the pile's pour plus all `trials` picks. A 60 g staple trial takes
 # ~1-1.5 min and a 30 g herb trial ~10 min on one core (README: Cost today), so 60 fits
 # dozens of staple trials; raise it for herbs, e.g. trials=10 -> hydra.launcher.timeout_min=180.
-timeout_min=180.
 timeout_min: 60
 # Jobs of the array running at once.
 array_parallelism: 64
