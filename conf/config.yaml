@@ -12,7 +12,7 @@ defaults:
   - _self_
   - experiment: null   # a preset of conf/experiment/ overrides everything above
 
-trials: 1          # a pick from the 60 g pile: ~40 s (README: Cost today), re-packing ~25 s
+trials: 1          # a trial on the 60 g pile: ~70 s (README: Cost today)
 seed: 0
 pile_cache: runs/piles
 save_maps: false   # true: PNGs of depth, GI and entanglement maps per trial (strategies that look)
