@@ -527,7 +527,10 @@ def write_report(path: Path | str, out: Path | str | None = None, models=()) -> 
     trials = results.trials
     experiment = results.experiment
     title = f"pbtangle report: {experiment.upper()}" if experiment else "pbtangle report"
-    versions = sorted({str(meta.get("code_version", "?")) for meta in results.runs.values()})
+    versions = sorted(  # every row carries the version it ran with; a resumed job may mix several
+        set(trials["code_version"].dropna().astype(str)) if "code_version" in trials
+        else {str(meta.get("code_version", "?")) for meta in results.runs.values()}
+    )
     lines = [
         f"# {title}",
         "",

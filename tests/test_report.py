@@ -292,3 +292,12 @@ def test_callback_writes_the_report_into_the_sweep_dir_when_the_multirun_ends(tm
     root = e3_sweep(tmp_path / "sweep")
     ReportCallback().on_multirun_end(OmegaConf.create({"hydra": {"sweep": {"dir": str(root)}}}))
     assert (root / "report" / "report.md").exists()
+
+
+def test_the_report_names_every_code_version_its_rows_ran_with(tmp_path):
+    root = e3_sweep(tmp_path)
+    resumed = next(root.glob("0_*")) / "trials.csv"
+    rows = pd.read_csv(resumed)
+    rows.loc[rows.index[-2:], "code_version"] = "abc1234"  # two trials finished after a resume on newer code
+    rows.to_csv(resumed, index=False)
+    assert "code abc1234, test;" in write_report(root).read_text()
