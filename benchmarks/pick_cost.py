@@ -17,31 +17,27 @@ import time
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
 
 from pbtangle.config import build, register, resolve
 from pbtangle.experiment import one_trial, settled_pile
 from pbtangle.sim.assets import resource_dir
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--pile-mass", type=float, default=60.0, help="g of staples")
-    parser.add_argument("--protrusion-length", type=float, default=10.0, help="mm")
-    parser.add_argument("--picks", type=int, default=5)
-    parser.add_argument("--cache", type=Path, help="pile cache dir (default: a fresh temporary one, so the pour is timed)")
-    parser.add_argument("overrides", nargs="*", help="extra Hydra overrides, e.g. sim.grip_substeps=4")
-    args = parser.parse_args()
+def measure(pile_mass: float, picks: int, overrides=(), cache: Path | None = None, protrusion_length: float = 10.0) -> list:
+    """``picks`` whole FP trials on a pile of ``pile_mass`` g, printing each; returns their records."""
     register()
-    overrides = [f"material.pile_mass={args.pile_mass}", f"material.protrusion_length={args.protrusion_length}", *args.overrides]
+    every = [f"material.pile_mass={pile_mass}", f"material.protrusion_length={protrusion_length}", *overrides]
+    GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(resource_dir("conf")), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=overrides)
+        cfg = compose(config_name="config", overrides=every)
     run = resolve(cfg)
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     start = time.perf_counter()
-    snapshot, _ = settled_pile(run, material, cache=args.cache or Path(tempfile.mkdtemp()))
-    print(f"pile: {len(snapshot.masses)} staples, ready in {time.perf_counter() - start:.1f} s wall")
+    snapshot, _ = settled_pile(run, material, cache=cache or Path(tempfile.mkdtemp()))
+    print(f"pile: {len(snapshot.masses)} staples ({pile_mass:g} g), ready in {time.perf_counter() - start:.1f} s wall")
     records = []
-    for trial in range(args.picks):
+    for trial in range(picks):
         record = one_trial(run, material, strategy, camera, snapshot, trial, "benchmark")
         records.append(record)
         print(
@@ -57,6 +53,18 @@ def main() -> None:
         f"wall/physics {statistics.median(r.wall_s / r.physics_s for r in records):.3f} (pick), "
         f"{statistics.median(r.trial_wall_s / r.trial_physics_s for r in records):.3f} (whole trial)"
     )
+    return records
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--pile-mass", type=float, default=60.0, help="g of staples")
+    parser.add_argument("--protrusion-length", type=float, default=10.0, help="mm")
+    parser.add_argument("--picks", type=int, default=5)
+    parser.add_argument("--cache", type=Path, help="pile cache dir (default: a fresh temporary one, so the pour is timed)")
+    parser.add_argument("overrides", nargs="*", help="extra Hydra overrides, e.g. sim.grip_substeps=4")
+    args = parser.parse_args()
+    measure(args.pile_mass, args.picks, args.overrides, args.cache, args.protrusion_length)
 
 
 if __name__ == "__main__":
