@@ -88,7 +88,6 @@ class RestingItems:
         if self.calls % self.every or not (self.resting or self.rest_after is not None):
             return
         self.checks += 1
-        self.most_awake = max(self.most_awake, len(self.rested_at))
         positions = {b: self._position(b) for b in self.rested_at}
         moving = [b for b, p in positions.items() if np.linalg.norm(p - self.rested_at[b]) > self.wake_travel]
         touched = set()
@@ -103,10 +102,8 @@ class RestingItems:
 
     def _rest_still(self, positions: dict[int, np.ndarray], touched: set[int]) -> None:
         for body, position in positions.items():
-            anchor, since = self.still_since.get(body, (position, self.checks))
+            anchor, since = self.still_since.setdefault(body, (position, self.checks))
             if np.linalg.norm(position - anchor) > 0.2 * self.wake_travel or body in touched:
                 self.still_since[body] = (position, self.checks)
             elif self.checks - since >= self.rest_after:
                 self.rest([body])
-            else:
-                self.still_since.setdefault(body, (anchor, since))
