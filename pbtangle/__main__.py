@@ -7,9 +7,11 @@ import sys
 from pathlib import Path
 
 import hydra
+from hydra import compose
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from pbtangle.calibration import write_evaluation
 from pbtangle.config import ConfigError, register, resolve
 from pbtangle.experiment import run_trials, summary
 from pbtangle.suite import run_suite
@@ -19,11 +21,29 @@ log = logging.getLogger("pbtangle")
 register()
 
 
+def calibrate(cfg: DictConfig, output: Path) -> float:
+    """One calibration evaluation: every rig condition with this job's parameters, scored against the rig.
+
+    Each condition is the job's own overrides plus the condition's, composed afresh,
+    and runs into a subdirectory; the loss is returned for the Optuna sweeper.
+    """
+    calibration = cfg.experiment.calibration
+    task = list(HydraConfig.get().overrides.task)
+    for name, condition in calibration.conditions.items():
+        run_trials(compose(config_name="config", overrides=[*task, *condition]), output / name, experiment=cfg.experiment.name)
+    searched = HydraConfig.get().sweeper.get("params") or {}
+    fit = write_evaluation(output, calibration.target, {key: OmegaConf.select(cfg, key) for key in searched})
+    log.info("%s: loss %.4g (%s)", calibration.target, fit.loss, "within tolerance" if fit.passed else "outside tolerance")
+    return fit.loss
+
+
 @hydra.main(config_path=str(resource_dir("conf")), config_name="config", version_base="1.3")
-def app(cfg: DictConfig) -> None:
+def app(cfg: DictConfig) -> float | None:
     output = Path(HydraConfig.get().runtime.output_dir)
     experiment = cfg.experiment.name if cfg.get("experiment") else "default"
     try:
+        if cfg.get("experiment") and cfg.experiment.get("calibration"):
+            return calibrate(cfg, output)
         if cfg.get("experiment") and cfg.experiment.get("parts"):
             steps = OmegaConf.to_container(cfg.experiment.parts, resolve=True)
             part_overrides = list(cfg.experiment.get("part_overrides", []))

@@ -179,7 +179,7 @@ class RobotConfig:
     lift_speed: float = 0.2  # m/s
     lift_height: float = 40.0  # mm above the pile top: where the scale is read
     tip_clearance: float = 0.5  # mm between plate tips and the container floor at insertion
-    insertion_force: float = 10.0  # N of resistance that halts the guarded descent into the pile
+    press_limit: float = 10.0  # N: the most the arm presses the plate tips down: it halts a descent there, and rises during the close
     backoff: float = 0.5  # mm the tool retracts after a halted descent, to free what the tips pressed
     hold_time: float = 0.1  # s held still at the lift height before the reading
 
@@ -188,6 +188,7 @@ class RobotConfig:
         require(len(self.neutral) == 7, "robot.neutral", "needs 7 joint angles")
         require(self.lower_speed > 0 and self.lift_speed > 0, "robot.lower_speed", "speeds must be positive")
         require(self.lift_height > 0, "robot.lift_height", "must be positive")
+        require(self.press_limit > 0, "robot.press_limit", f"{self.press_limit} N must be positive")
 
 
 @dataclass

@@ -560,13 +560,30 @@ class ReportCallback(Callback):
         self.out = out
 
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
-        sweep = Path(config.hydra.sweep.dir)
-        try:
-            report = write_report(sweep, self.out)
-        except (ReportError, SkillError) as error:
-            log.warning("no report written: %s", error)
-            return
-        log.info("report -> %s", report)
+        written(lambda: write_report(Path(config.hydra.sweep.dir), self.out), "report")
+
+
+def written(write, what: str) -> Path | None:
+    """Run ``write()`` at the end of a sweep; a sweep with nothing to report logs why instead of failing."""
+    try:
+        path = write()
+    except (ReportError, SkillError) as error:
+        log.warning("no %s written: %s", what, error)
+        return None
+    log.info("%s -> %s", what, path)
+    return path
+
+
+def command_line(parser: argparse.ArgumentParser, write, argv: list[str] | None) -> int:
+    """The CLI of a report writer: parse, write, print the path (or the reason and exit code 2)."""
+    args = parser.parse_args(argv)
+    try:
+        report = write(args)
+    except (ReportError, SkillError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(report)
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -576,14 +593,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--model", type=Path, action="append", default=[], help=f"a saved picking model to list (besides {MODEL_FILE} files under PATH)"
     )
-    args = parser.parse_args(argv)
-    try:
-        report = write_report(args.path, args.out, args.model)
-    except (ReportError, SkillError) as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
-    print(report)
-    return 0
+    return command_line(parser, lambda args: write_report(args.path, args.out, args.model), argv)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from pbtangle.config import MM, RunConfig
+from pbtangle.materials.friction import plate_surface
 from pbtangle.materials.pile import Pile, body_bounds
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.resting import RestingItems
@@ -66,6 +67,7 @@ class TrialRecord:
     woken_items: int  # times a moving body woke a resting item
     final_aperture_mm: float
     tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
+    wrist_rise_mm: float  # how far the wrist gave upward during the close (items bearing on the tips, robot.press_limit)
     plate_force_n: float
     x: float
     y: float
@@ -163,6 +165,7 @@ def run_pick(
     wall_start, sim_start, physics_start = time.perf_counter(), world.sim_time, world.physics_wall
     floor = pile.container.floor_z
     pile_top = pile.top_z()
+    robot.set_plate_friction(plate_surface(material.friction, material.plate_friction))
     monitor = PenetrationMonitor(robot, pile.bodies)
     grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
     every = max(1, round(cfg.sim.wake_check_time / grip_step))
@@ -179,14 +182,15 @@ def run_pick(
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
     with world.refined(cfg.sim.grip_refinement):
         inserted = robot.move_vertical(
-            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after, stop_force=cfg.robot.insertion_force
+            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after, stop_force=cfg.robot.press_limit
         )
         if not inserted:
             robot.move_vertical(robot.halted_at + cfg.robot.backoff * MM, cfg.robot.lower_speed, after=after)
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
             robot.open_to(plan.spread_width, after=after)
-        robot.close(pile.bodies, after=after)
+        robot.close(pile.bodies, after=after, press_limit=cfg.robot.press_limit)
+        wrist_rise = robot.tool_pose()[0][2] - floor - insertion_depth
         final_aperture = robot.aperture()
         robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=after)
         robot.step(world.steps_for(cfg.robot.hold_time), after=after)
@@ -234,6 +238,7 @@ def run_pick(
         woken_items=resting.woken,
         final_aperture_mm=final_aperture / MM,
         tip_height_mm=insertion_depth / MM,
+        wrist_rise_mm=wrist_rise / MM,
         plate_force_n=force,
         wall_s=time.perf_counter() - wall_start,
         sim_s=world.sim_time - sim_start,

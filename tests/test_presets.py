@@ -41,7 +41,7 @@ def test_one_override_shrinks_every_preset(compose_config, name):
 
 
 def test_every_preset_file_is_known_and_valid(compose_config):
-    assert set(PRESETS) == set(SPEC_TRIALS) | {"e6_mass_skill", "smoke"}
+    assert set(PRESETS) == set(SPEC_TRIALS) | {"e6_mass_skill", "smoke", "calibrate_staples", "calibrate_herbs"}
     for name in set(PRESETS) - {"smoke"}:  # smoke keeps its models in its Hydra output dir
         cfg = compose_config([f"experiment={name}"] + (["skill.model=some.json"] if "target" in name or "e7" in name else []))
         resolve(cfg)

@@ -66,7 +66,9 @@ def test_an_item_carried_inside_a_plate_is_caught(picked):
     lifted = lifted_items(robot, pile, pile.container.floor_z + 0.01)
     body = lifted.bodies[0]
     position, rotation = robot.tool_pose()
-    inner_face = position + rotation @ np.array([0.5 * robot.aperture() + 0.0008, 0.0, -0.01])
+    plate_origin = np.array(robot.client.getLinkState(robot.body, robot.plate_joints[0], computeForwardKinematics=True)[4])
+    face = (rotation.T @ (plate_origin - position))[0]  # the left plate's inner face (plates need not sit symmetrically)
+    inner_face = position + rotation @ np.array([face + 0.0008, 0.0, -0.01])
     robot.client.resetBasePositionAndOrientation(body, inner_face.tolist(), [0, 0, 0, 1])
     robot.client.performCollisionDetection()
     caught = lifted_items(robot, pile, pile.container.floor_z + 0.01)

@@ -24,7 +24,8 @@ protrusion_stiffness: 1.6    # N mm^2, EST: leaf E ~ 10 MPa x I(15 x 0.5 mm blad
 joint_give: 6.0              # deg, EST: as plastic_herb
 joint_spring_back: 0.05      # per step, EST: as plastic_herb
 joint_damping: 0.5           # per step, EST: as plastic_herb
-friction: 0.6                # fresh leaf, HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
+friction: 0.6                # leaf on leaf (pair coefficient), HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
+plate_friction: 0.5          # leaf on the aluminium plates, HARDWARE.md EST 0.3-0.8 (fresh leaf on metal)
 identical_strands: false     # natural variation (SPEC 3)
 seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
 bulk_packing: 0.06           # EST: only for the fit-in-box check

@@ -23,7 +23,8 @@ protrusion_stiffness: 5.0    # N mm^2, EST: E ~ 50 MPa x I(1.2 mm rod) = 0.10 mm
 joint_give: 6.0              # deg, EST: a joint holds up to the moment EI x 6 deg / spacing, then gives
 joint_spring_back: 0.05      # per 1 ms step (20 ms to spring back), EST; 0.01 never settled (2.5 m/s), 0.05-0.2 settle
 joint_damping: 0.5           # per step, EST; least jitter of 0.1 / 0.5 / 1 in a settled pile (issue measurement)
-friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
+friction: 0.4                # strand on strand (pair coefficient), plastic-plastic, HARDWARE.md EST 0.2-0.6
+plate_friction: 0.4          # strand on the aluminium plates (EST, within the plastic range)
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch
 bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check

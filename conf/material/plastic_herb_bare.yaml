@@ -15,7 +15,8 @@ stem_stiffness: 30.0         # N mm^2, EST: as plastic_herb
 joint_give: 6.0              # deg, EST: as plastic_herb
 joint_spring_back: 0.05      # per step, EST: as plastic_herb
 joint_damping: 0.5           # per step, EST: as plastic_herb
-friction: 0.4                # plastic-plastic, HARDWARE.md EST 0.2-0.6
+friction: 0.4                # strand on strand (pair coefficient), plastic-plastic, HARDWARE.md EST 0.2-0.6
+plate_friction: 0.4          # strand on the aluminium plates (EST, within the plastic range)
 identical_strands: true      # SPEC 3
 seed: 0
 bulk_packing: 0.03           # EST: only for the fit-in-box check

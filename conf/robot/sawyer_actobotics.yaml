@@ -7,6 +7,7 @@ lower_speed: 0.05          # m/s into the pile (slow enough that a halted arm st
 lift_speed: 0.2            # m/s out of it
 lift_height: 40.0          # mm above the pile top: the fixed height where the mass is read (SPEC 2)
 tip_clearance: 0.5         # mm: plate tips "just touch" the floor (SPEC 4.1) without grinding it
-insertion_force: 10.0      # N: a guarded descent halts where the plates meet this much resistance (EST)
+press_limit: 10.0          # N, EST: the most the arm (series-elastic joints) presses the plate tips down: a descent
+                           # halts there, and while the plates close the wrist rises instead of pressing harder
 backoff: 0.5               # mm retract after a halted descent, freeing what the tips pressed on
 hold_time: 0.1             # s still at the lift height before the reading (loose items drop)

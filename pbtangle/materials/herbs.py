@@ -36,6 +36,7 @@ import numpy as np
 from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import MM, require
+from pbtangle.materials.friction import check_pair, item_surface
 
 MAX_LINKS = 127  # PyBullet multibody limit (MAX_DEGREE_OF_FREEDOM 128)
 GOLDEN_ANGLE = math.pi * (3 - math.sqrt(5))  # azimuth step between successive protrusions
@@ -119,7 +120,8 @@ class HerbMaterial:
     joint_give: float = 6.0  # deg: the bend at which a joint's motor reaches its force limit
     joint_spring_back: float = 0.05  # fraction of a joint's bend undone per step (motor position gain)
     joint_damping: float = 0.5  # fraction of a joint's velocity removed per step (motor velocity gain)
-    friction: float = 0.4
+    friction: float = 0.4  # strand on strand
+    plate_friction: float = 0.4  # strand on the aluminium plates
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
     bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check
@@ -178,7 +180,7 @@ class HerbMaterial:
         require(self.joint_give > 0, "material.joint_give", "must be positive")
         require(0 < self.joint_spring_back <= 1, "material.joint_spring_back", "must be in (0, 1]")
         require(0 <= self.joint_damping <= 1, "material.joint_damping", "must be in [0, 1]")
-        require(self.friction >= 0, "material.friction", "must not be negative")
+        check_pair(self.friction, self.plate_friction)
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 
     # --- the strands ------------------------------------------------------------------
@@ -415,7 +417,7 @@ class HerbMaterial:
             for other in part.beside:
                 client.setCollisionFilterPair(body, body, link, other, 0)
         for link in range(-1, len(links)):
-            client.changeDynamics(body, link, lateralFriction=self.friction)
+            client.changeDynamics(body, link, lateralFriction=item_surface(self.friction))
         # Every joint starts with a default velocity motor: replace it by the stiffness motor.
         client.setJointMotorControlArray(
             body,

@@ -17,6 +17,7 @@ import trimesh
 from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import MM, require
+from pbtangle.materials.friction import check_pair, item_surface
 
 
 @dataclass(frozen=True)
@@ -36,7 +37,8 @@ class StapleMaterial:
     wire_thickness: float = 0.55  # mm, in the staple plane (HARDWARE.md EST)
     density: float = 7850.0  # kg/m^3, steel
     pile_mass: float = 60.0  # g
-    friction: float = 0.5  # steel-steel, HARDWARE.md EST 0.4-0.6 kinetic
+    friction: float = 0.5  # staple on staple (steel-steel), HARDWARE.md EST 0.4-0.6 kinetic
+    plate_friction: float = 0.45  # staple on the aluminium plates (EST: steel-aluminium ~0.45 kinetic)
     restitution: float = 0.0
     bulk_packing: float = 0.1  # solid fraction of a loose staple pile, for the fit-in-box check
 
@@ -51,7 +53,7 @@ class StapleMaterial:
         require(self.wire_width > 0, "material.wire_width", "must be positive")
         require(self.density > 0, "material.density", "must be positive")
         require(self.pile_mass > 0, "material.pile_mass", f"{self.pile_mass} g must be positive")
-        require(self.friction >= 0, "material.friction", "must not be negative")
+        check_pair(self.friction, self.plate_friction)
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 
     # --- geometry ---------------------------------------------------------------------
@@ -141,7 +143,7 @@ class StapleMaterial:
                 -1,
                 mass=self.item_mass,
                 localInertiaDiagonal=inertia.tolist(),
-                lateralFriction=self.friction,
+                lateralFriction=item_surface(self.friction),
                 restitution=self.restitution,
             )
         return bodies

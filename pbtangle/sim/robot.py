@@ -25,6 +25,7 @@ ARM_JOINTS = tuple(f"right_j{i}" for i in range(7))
 PLATE_JOINTS = ("left_plate_joint", "right_plate_joint")
 TOOL_LINK = "tool_tip"
 STALL_TRAVEL = 5e-5  # m of aperture change over the stall window below which the servo has stalled
+YIELD_STEP = 2e-5  # m the wrist rises per 1 ms step while the plate tips bear more than the press limit (20 mm/s)
 IK_TOLERANCE = 2e-4  # m: IK solutions are refined until the tool point is this close
 
 
@@ -76,6 +77,8 @@ class Robot:
         names = {self.client.getJointInfo(self.body, j)[1].decode(): j for j in range(self.client.getNumJoints(self.body))}
         links = {self.client.getJointInfo(self.body, j)[12].decode(): j for j in range(self.client.getNumJoints(self.body))}
         self.arm = [names[n] for n in ARM_JOINTS]
+        self.movable = [j for j in range(self.client.getNumJoints(self.body)) if self.client.getJointInfo(self.body, j)[2] != self.client.JOINT_FIXED]
+        self.arm_columns = [self.movable.index(j) for j in self.arm]
         self.plate_joints = [names[n] for n in PLATE_JOINTS]
         self.tool = links[TOOL_LINK]
         self.plate_axes = [np.array(self.client.getJointInfo(self.body, j)[13]) for j in self.plate_joints]
@@ -133,6 +136,11 @@ class Robot:
         return sum(self.client.getJointState(self.body, j)[0] for j in self.plate_joints)
 
     # --- control ----------------------------------------------------------------------
+
+    def set_plate_friction(self, value: float) -> None:
+        """Per-body friction of both plates (see :mod:`pbtangle.materials.friction`)."""
+        for j in self.plate_joints:
+            self.client.changeDynamics(self.body, j, lateralFriction=value)
 
     def reset(self, q: np.ndarray, aperture: float) -> None:
         """Place the arm and plates kinematically (a free-space move) and hold them there."""
@@ -261,12 +269,15 @@ class Robot:
         """Advance the world with the robot's controllers running (the servo while squeezing)."""
         self.world.step(steps, before=self._servo_tick if self.squeezing else None, after=after)
 
-    def close(self, items, after=None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
+    def close(self, items, after=None, press_limit: float | None = None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
         """Close like the hobby servo: at its speed until the plates stall on the ``items`` they hold.
 
         The plates have stalled when the aperture has changed by less than 0.05 mm over
         ``stall_time``.  The servo keeps squeezing afterwards, through the lift, as the
-        real servo holds its stall torque; :meth:`open_to` ends it.
+        real servo holds its stall torque; :meth:`open_to` ends it.  With ``press_limit``
+        the wrist gives as the real arm's series-elastic joints do: while items push the
+        plate tips up harder than that, the tool rises, instead of a rigid arm pinning a
+        wire under a tip until the solver lets it into the plate.
         """
         self.squeezing = True
         self.held_items = frozenset(items)
@@ -274,9 +285,21 @@ class Robot:
         history = deque([self.aperture()], maxlen=window + 1)
         for _ in range(self.world.steps_for(max_time)):
             self.step(1, after=after)
+            if press_limit is not None and self.plate_vertical_force() > press_limit:
+                self.raise_tool(YIELD_STEP)
             history.append(self.aperture())
             if len(history) > window and abs(history[0] - history[-1]) < STALL_TRAVEL:
                 return
+
+    def raise_tool(self, dz: float) -> None:
+        """Command the arm ``dz`` straight up from its current target, keeping the tool's orientation (one Jacobian step)."""
+        positions = [self.client.getJointState(self.body, j)[0] for j in self.movable]
+        zeros = [0.0] * len(self.movable)
+        linear, angular = self.client.calculateJacobian(self.body, self.tool, [0.0, 0.0, 0.0], positions, zeros, zeros)
+        jacobian = np.vstack([np.array(linear)[:, self.arm_columns], np.array(angular)[:, self.arm_columns]])
+        dq = np.linalg.lstsq(jacobian, np.array([0.0, 0.0, dz, 0.0, 0.0, 0.0]), rcond=None)[0]
+        self.q = self.q + dq
+        self._command_arm(self.q, np.zeros(7))
 
     def open_to(self, aperture: float, after=None) -> None:
         """Open the plates outward to ``aperture`` at the servo's speed (the spread, or a release)."""

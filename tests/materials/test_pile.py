@@ -50,7 +50,7 @@ def test_wave_grid_stays_inside_the_box():
     assert np.all(np.abs(grid - container.centre[:2]) <= half + 1e-9)
 
 
-STAPLE_REFERENCE = Path(__file__).parent / "data" / "staple_pour_reference.npz"  # poured before strands were poured lying
+STAPLE_REFERENCE = Path(__file__).parent / "data" / "staple_pour_reference.npz"  # poured with friction as pair coefficients
 
 
 @pytest.mark.parametrize("mass, seed", [(1.0, 7), (15.0, 2)])  # one wave; three waves

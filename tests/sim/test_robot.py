@@ -54,3 +54,29 @@ def test_vertical_move_follows_the_line(robot):
     robot.world.step(50)
     position, _ = robot.tool_pose()
     assert np.linalg.norm(position - [0.65, 0.05, 0.82]) < 1e-3
+
+
+def test_raising_the_tool_keeps_it_pointing_down_over_the_same_spot(robot):
+    robot.move_above(0.6, -0.05, 0.85, 1.0, 0.04)
+    for _ in range(5):
+        robot.raise_tool(0.001)
+        robot.world.step(20)
+    position, rotation = robot.tool_pose()
+    assert np.linalg.norm(position - [0.6, -0.05, 0.855]) < 2e-4
+    assert math.degrees(math.acos(-rotation[2, 2])) < 0.2
+
+
+def test_the_wrist_gives_when_items_bear_on_the_closing_plates():
+    """Pressed 1 mm into a rigid block, the closing plates lift the tool until they bear less than the limit."""
+    with physics_client(SimConfig()) as client:
+        world = World(client, SimConfig())
+        arm = Robot(world, RobotConfig(name="sawyer_actobotics"), GripperConfig())
+        top = 0.80
+        block = client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.05, 0.05, 0.01])
+        client.createMultiBody(0, block, basePosition=[0.65, 0.0, top - 0.01])
+        arm.move_above(0.65, 0.0, top + 0.005, 0.0, 0.04)
+        arm.move_vertical(top - 0.001, 0.05)
+        assert arm.plate_vertical_force() > 10.0  # the rigid arm presses far harder than the limit
+        arm.close([], press_limit=10.0, max_time=0.2)
+        assert arm.tool_pose()[0][2] > top - 0.0002
+        assert arm.plate_vertical_force() < 10.0

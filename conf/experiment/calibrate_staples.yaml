@@ -1,0 +1,56 @@
+# @package _global_
+# Calibrate the staples against the rig (SPEC 6, issue: calibrate): FP at w = 40 mm from a
+# 60 g pile must give each PL's mean within 15 % and s.d. within 20 % of the rig's E2
+# table, with the peak at l = 10 mm (pbtangle/data/rig_calibration.yaml).
+# An Optuna TPE search over the uncertain parameters, within HARDWARE.md's ranges (EST
+# where it gives none).  Each evaluation runs all four PLs with `trials` picks each and
+# returns pbtangle.calibration.staples_fit's loss; the sweep writes
+# calibration_report/calibration.md when it ends.  Cost: 4 x trials picks (~70 s each on
+# 60 g) per evaluation, n_jobs evaluations at a time.
+#   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
+defaults:
+  - override /scene: staple_box
+  - override /material: staples
+  - override /strategy: fp
+  - override /hydra/sweeper: optuna
+  - override /hydra/sweeper/sampler: tpe
+
+experiment:
+  name: calibrate_staples
+  question: which staple and contact parameters make FP reproduce the rig's E2 table?
+  calibration:
+    target: staples_e2   # a section of pbtangle/data/rig_calibration.yaml
+    conditions:          # name: the overrides that make the rig's condition
+      l6: [material.protrusion_length=6]
+      l8: [material.protrusion_length=8]
+      l10: [material.protrusion_length=10]
+      l12: [material.protrusion_length=12]
+
+trials: ${scaled:15}     # per PL and evaluation: the s.d. is then known within ~19 %
+material:
+  pile_mass: 60.0
+gripper:
+  aperture: 40.0
+
+hydra:
+  mode: MULTIRUN
+  callbacks:
+    report:
+      _target_: pbtangle.calibration.CalibrationCallback
+  sweep:
+    subdir: ${hydra.job.num}   # sampled floats would make overlong directory names
+  sweeper:
+    direction: minimize
+    study_name: calibrate_staples
+    n_trials: 30
+    n_jobs: 2                  # evaluations per batch: one per core with a parallel launcher
+    sampler:
+      seed: 0
+    params:
+      material.friction: interval(0.4, 0.6)          # steel on steel, HARDWARE.md μk 0.4-0.6
+      material.plate_friction: interval(0.3, 0.6)    # steel on aluminium, EST
+      material.wire_thickness: interval(0.45, 0.65)  # mm, HARDWARE.md "about 0.55" (0.75 x 0.55 section)
+      material.restitution: interval(0.0, 0.3)       # EST
+      scene.vibration_amplitude: interval(0.05, 0.3) # mm, the coin motor's shaking (EST)
+      scene.vibration_sim_time: interval(0.1, 0.6)   # s simulated standing for the rig's 10 s
+      sim.contact_erp: interval(0.1, 0.4)            # contact settings (resting penetration vs bounce)

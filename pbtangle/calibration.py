@@ -1,0 +1,325 @@
+"""Calibration against the rig (SPEC 6): score simulated trials against the rig's data, and report a calibration sweep.
+
+A calibration job (``experiment=calibrate_staples`` or ``calibrate_herbs``) runs the
+rig's conditions with one set of material and physics parameters, then
+:func:`score` turns its trials into a loss that the Optuna sweeper minimises.
+The rig's data live in ``pbtangle/data/rig_calibration.yaml`` and nowhere else.
+
+``python -m pbtangle.calibration PATH`` writes the report of a calibration sweep
+(objective over the evaluations, parameter traces, best fit against the rig);
+:class:`CalibrationCallback` does so when the sweep ends.
+
+The losses are sums of squared relative errors in units of the acceptance
+tolerance, so a loss near the number of terms means "about at the tolerance".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+from hydra.experimental.callback import Callback
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from omegaconf import DictConfig
+
+from pbtangle.report import ReportError, cell, command_line, load_results, mean_sd, written
+
+
+RIG_DATA = Path(__file__).parent / "data" / "rig_calibration.yaml"
+CALIBRATION_FILE = "calibration.json"
+REPORT_DIR = "calibration_report"
+# A statistic the trials could not estimate (fewer than two kept picks) costs as much as
+# being five tolerances off: bad, but finite, so the optimiser can still rank it.
+MISSING = 5.0
+# A rig ordering the simulation gets wrong (peak at the wrong PL, bare herbs picking
+# more) costs one tolerance, plus how far it is wrong.
+ORDER = 1.0
+
+
+def rig_data(path: Path = RIG_DATA) -> dict:
+    """The rig's calibration data (a versioned file that states its source)."""
+    return yaml.safe_load(path.read_text())
+
+
+@dataclass
+class Fit:
+    """How one evaluation's trials compare with the rig."""
+
+    target: str
+    loss: float
+    passed: bool  # every figure within its tolerance, every ordering as on the rig
+    rows: list[dict]  # one per rig condition: simulated and rig figures, relative errors
+    summary: dict  # figures over all conditions (peak, variance ratio)
+
+
+def relative(simulated: float, rig: float) -> float:
+    """simulated / rig - 1, NaN where the simulation gave no figure."""
+    return simulated / rig - 1.0 if math.isfinite(simulated) else math.nan
+
+
+def term(error: float, tolerance: float) -> float:
+    """Squared error in tolerances; :data:`MISSING` squared for an error that could not be measured."""
+    return (error / tolerance) ** 2 if math.isfinite(error) else MISSING**2
+
+
+def staples_fit(trials: pd.DataFrame, target: dict) -> Fit:
+    """E2 on the rig: FP at 40 mm from 60 g; each PL's mean and s.d., and the peak PL."""
+    rows, loss, passed = [], 0.0, True
+    kept = trials[trials["kept"]]
+    for length, (rig_mean, rig_sd) in sorted(target["picked_mass_g"].items()):
+        group = kept.loc[np.isclose(kept["protrusion_length_mm"], float(length)), "picked_mass_g"]
+        ran = trials[np.isclose(trials["protrusion_length_mm"], float(length))]
+        mean, sd = mean_sd(group)
+        mean_error, sd_error = relative(mean, rig_mean), relative(sd, rig_sd)
+        loss += term(mean_error, target["mean_tolerance"]) + term(sd_error, target["sd_tolerance"])
+        passed &= abs(mean_error) <= target["mean_tolerance"] and abs(sd_error) <= target["sd_tolerance"]
+        rows.append(
+            {
+                "protrusion_length_mm": float(length),
+                "n": int(len(group)),
+                "n_trials": int(len(ran)),
+                "mean_g": mean,
+                "sd_g": sd,
+                "rig_mean_g": rig_mean,
+                "rig_sd_g": rig_sd,
+                "mean_error": mean_error,
+                "sd_error": sd_error,
+            }
+        )
+    means = {row["protrusion_length_mm"]: row["mean_g"] for row in rows if math.isfinite(row["mean_g"])}
+    peak = max(means, key=means.get) if means else math.nan
+    rig_peak = float(target["peak_protrusion_length_mm"])
+    if peak != rig_peak:
+        top = means.get(peak, 0.0)
+        shortfall = (top - means.get(rig_peak, 0.0)) / top if top > 0 else 1.0
+        loss += ORDER + shortfall / target["mean_tolerance"]
+        passed = False
+    return Fit("staples_e2", float(loss), bool(passed), rows, {"peak_protrusion_length_mm": peak, "rig_peak_protrusion_length_mm": rig_peak})
+
+
+def herbs_fit(trials: pd.DataFrame, target: dict) -> Fit:
+    """E1 on the rig: with protrusions, a higher mean at every aperture and about 76 % more variance.
+
+    The variance of each material is the mean of its per-aperture variances, so the
+    apertures' different means do not count as spread.
+    """
+    kept = trials[trials["kept"]]
+    rows, loss, passed = [], 0.0, True
+    variances = {"plastic_herb": [], "plastic_herb_bare": []}
+    for aperture in sorted(trials["aperture_mm"].unique()):
+        row = {"aperture_mm": float(aperture)}
+        for material, key in (("plastic_herb", "with"), ("plastic_herb_bare", "without")):
+            group = kept.loc[(kept["material"] == material) & np.isclose(kept["aperture_mm"], aperture), "picked_mass_g"]
+            row[f"n_{key}"] = int(len(group))
+            row[f"mean_{key}_g"], row[f"sd_{key}_g"] = mean_sd(group)
+            if math.isfinite(row[f"sd_{key}_g"]):
+                variances[material].append(row[f"sd_{key}_g"] ** 2)
+        gap = relative(row["mean_with_g"], row["mean_without_g"]) if math.isfinite(row["mean_without_g"]) else math.nan
+        row["mean_gain"] = gap
+        if not math.isfinite(gap):
+            loss += MISSING**2
+            passed = False
+        elif gap <= 0:
+            loss += ORDER + (-gap / target["variance_ratio_tolerance"]) ** 2
+            passed = False
+        rows.append(row)
+    with_var, without_var = (float(np.mean(v)) if v else math.nan for v in variances.values())
+    ratio = with_var / without_var if math.isfinite(with_var) and without_var > 0 else math.nan
+    ratio_error = relative(ratio, target["variance_ratio"])
+    loss += term(ratio_error, target["variance_ratio_tolerance"])
+    passed &= abs(ratio_error) <= target["variance_ratio_tolerance"]
+    return Fit(
+        "plastic_herbs_e1",
+        float(loss),
+        bool(passed),
+        rows,
+        {"variance_ratio": ratio, "rig_variance_ratio": target["variance_ratio"], "variance_ratio_error": ratio_error},
+    )
+
+
+FITS = {"staples_e2": staples_fit, "plastic_herbs_e1": herbs_fit}
+
+
+def score(trials: pd.DataFrame, target: str, data: dict | None = None) -> Fit:
+    """The fit of ``trials`` (as :func:`pbtangle.report.load_results` gives them) to the rig's ``target``."""
+    if target not in FITS:
+        raise ReportError(f"experiment.calibration.target: {target!r} is not one of {sorted(FITS)}")
+    return FITS[target](trials, (data or rig_data())[target])
+
+
+def write_evaluation(directory: Path, target: str, parameters: dict) -> Fit:
+    """Score the trials under ``directory`` and write calibration.json there (the sweep report reads it)."""
+    fit = score(load_results(directory).trials, target)
+    record = {"parameters": parameters} | asdict(fit)
+    (directory / CALIBRATION_FILE).write_text(json.dumps(record, indent=2, default=float))
+    return fit
+
+
+# --- the sweep's report ---------------------------------------------------------------
+
+
+def load_evaluations(sweep: Path) -> pd.DataFrame:
+    """One row per evaluation under ``sweep``: job, parameters, loss, passed, and its calibration.json."""
+    files = sorted(sweep.glob(f"*/{CALIBRATION_FILE}"), key=lambda f: (len(f.parent.name), f.parent.name))
+    if not files:
+        raise ReportError(f"no {CALIBRATION_FILE} under {sweep}/*/")
+    rows = []
+    for file in files:
+        record = json.loads(file.read_text())
+        rows.append({"job": file.parent.name, **record["parameters"], "loss": record["loss"], "passed": record["passed"], "_record": record})
+    return pd.DataFrame(rows)
+
+
+def plot_objective(evaluations: pd.DataFrame, path: Path) -> None:
+    """Loss per evaluation, with the best so far."""
+    figure = Figure(figsize=(6.0, 3.5), layout="constrained")
+    axes = figure.add_subplot()
+    x = np.arange(len(evaluations))
+    axes.plot(x, evaluations["loss"], "o", label="evaluation")
+    axes.plot(x, evaluations["loss"].cummin(), "-", label="best so far")
+    axes.xaxis.set_major_locator(MaxNLocator(integer=True))
+    axes.set_xlabel("evaluation")
+    axes.set_ylabel("loss (squared errors in tolerances)")
+    axes.set_yscale("log")
+    axes.legend()
+    figure.savefig(path, dpi=110)
+
+
+def plot_parameters(evaluations: pd.DataFrame, parameters: list[str], path: Path) -> None:
+    """Each parameter's value per evaluation, coloured by the loss."""
+    figure = Figure(figsize=(6.0, 1.8 * max(1, len(parameters)) + 0.6), layout="constrained")
+    x = np.arange(len(evaluations))
+    for i, name in enumerate(parameters):
+        axes = figure.add_subplot(len(parameters), 1, i + 1)
+        points = axes.scatter(x, evaluations[name], c=np.log10(evaluations["loss"].clip(lower=1e-6)), cmap="viridis_r")
+        axes.set_ylabel(name, fontsize="small")
+        axes.xaxis.set_major_locator(MaxNLocator(integer=True))
+    if parameters:
+        axes.set_xlabel("evaluation")
+        figure.colorbar(points, ax=figure.axes, label="log10 loss")
+    figure.savefig(path, dpi=110)
+
+
+def percent(error: float) -> str:
+    """'+12%', or a dash where the simulation gave no figure."""
+    return f"{error:+.0%}" if math.isfinite(error) else "-"
+
+
+def fit_table(fit: dict) -> pd.DataFrame:
+    """The best evaluation against the rig, one row per rig condition."""
+    rows = pd.DataFrame(fit["rows"])
+    if fit["target"] == "staples_e2":
+        return pd.DataFrame(
+            {
+                "l (mm)": rows["protrusion_length_mm"].map("{:g}".format),
+                "simulated, g": [cell(*values) for values in zip(rows["mean_g"], rows["sd_g"], rows["n"])],
+                "rig, g": [f"{m:.3f} ± {s:.3f}" for m, s in zip(rows["rig_mean_g"], rows["rig_sd_g"])],
+                "mean error": rows["mean_error"].map(percent),
+                "s.d. error": rows["sd_error"].map(percent),
+            }
+        )
+    return pd.DataFrame(
+        {
+            "w (mm)": rows["aperture_mm"].map("{:g}".format),
+            "with protrusions, g": [cell(*values) for values in zip(rows["mean_with_g"], rows["sd_with_g"], rows["n_with"])],
+            "without, g": [cell(*values) for values in zip(rows["mean_without_g"], rows["sd_without_g"], rows["n_without"])],
+            "mean gain with protrusions": rows["mean_gain"].map(percent),
+        }
+    )
+
+
+def plot_fit(fit: dict, path: Path) -> None:
+    """The best evaluation's means ± s.d. beside the rig's (staples), or per material and aperture (herbs)."""
+    rows = pd.DataFrame(fit["rows"])
+    figure = Figure(figsize=(5.5, 3.8), layout="constrained")
+    axes = figure.add_subplot()
+    if fit["target"] == "staples_e2":
+        x = rows["protrusion_length_mm"]
+        axes.errorbar(x - 0.15, rows["rig_mean_g"], rows["rig_sd_g"], fmt="s", capsize=3, label="rig (SPEC 6)")
+        axes.errorbar(x + 0.15, rows["mean_g"], rows["sd_g"].fillna(0.0), fmt="o", capsize=3, label="pbtangle")
+        axes.set_xlabel("protrusion length l (mm)")
+    else:
+        x = rows["aperture_mm"]
+        axes.errorbar(x - 0.5, rows["mean_with_g"], rows["sd_with_g"].fillna(0.0), fmt="o", capsize=3, label="with protrusions")
+        axes.errorbar(x + 0.5, rows["mean_without_g"], rows["sd_without_g"].fillna(0.0), fmt="s", capsize=3, label="without")
+        axes.set_xlabel("aperture w (mm)")
+    axes.set_ylabel("picked mass (g)")
+    axes.legend()
+    figure.savefig(path, dpi=110)
+
+
+def write_calibration_report(sweep: Path | str, out: Path | str | None = None) -> Path:
+    """Write the report of the calibration sweep in ``sweep`` into ``out`` (default ``sweep``/calibration_report)."""
+    sweep = Path(sweep)
+    evaluations = load_evaluations(sweep)
+    out = Path(out) if out is not None else sweep / REPORT_DIR
+    out.mkdir(parents=True, exist_ok=True)
+    parameters = [c for c in evaluations.columns if c not in ("job", "loss", "passed", "_record")]
+    best = evaluations.loc[evaluations["loss"].idxmin()]
+    record = best["_record"]
+    evaluations.drop(columns="_record").to_csv(out / "evaluations.csv", index=False)
+    plot_objective(evaluations, out / "objective.png")
+    plot_parameters(evaluations, parameters, out / "parameters.png")
+    plot_fit(record, out / "fit.png")
+    summary = ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in record["summary"].items())
+    lines = [
+        f"# Calibration: {record['target']}",
+        "",
+        f"Source: `{sweep}`; {len(evaluations)} evaluation(s); rig data: `{RIG_DATA.name}` ({rig_data()['source']}).",
+        "",
+        f"Best: evaluation `{best['job']}`, loss {best['loss']:.3g}, "
+        f"{'within every tolerance' if best['passed'] else 'outside the tolerances'}; {summary}.",
+        "",
+        "## Best parameters",
+        "",
+        "```yaml",
+        *[f"{name}: {best[name]:.6g}" if isinstance(best[name], float) else f"{name}: {best[name]}" for name in parameters],
+        "```",
+        "",
+        "## Best fit against the rig",
+        "",
+        fit_table(record).to_markdown(index=False),
+        "",
+        "![best fit](fit.png)",
+        "",
+        "## Objective",
+        "",
+        "![loss per evaluation](objective.png)",
+        "",
+        "## Parameter traces",
+        "",
+        "![parameters per evaluation](parameters.png)",
+        "",
+        "## Evaluations",
+        "",
+        evaluations.drop(columns="_record").to_markdown(index=False, floatfmt=".4g"),
+    ]
+    report = out / "calibration.md"
+    report.write_text("\n".join(lines) + "\n")
+    return report
+
+
+class CalibrationCallback(Callback):
+    """Writes the calibration report into the sweep directory when the sweep ends."""
+
+    def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
+        written(lambda: write_calibration_report(Path(config.hydra.sweep.dir)), "calibration report")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pbtangle.calibration", description=__doc__.splitlines()[0])
+    parser.add_argument("path", type=Path, help="a calibration sweep directory")
+    parser.add_argument("--out", type=Path, help=f"where to write the report (default: PATH/{REPORT_DIR})")
+    return command_line(parser, lambda args: write_calibration_report(args.path, args.out), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
