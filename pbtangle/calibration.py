@@ -32,7 +32,6 @@ from omegaconf import DictConfig
 
 from pbtangle.report import ReportError, cell, command_line, load_results, mean_sd, written
 
-
 RIG_DATA = Path(__file__).parent / "data" / "rig_calibration.yaml"
 CALIBRATION_FILE = "calibration.json"
 REPORT_DIR = "calibration_report"
