@@ -7,9 +7,9 @@ import contextlib
 import numpy as np
 import pytest
 
-from pbtangle.config import GripperConfig, RobotConfig, RunConfig, SceneConfig, SimConfig
+from pbtangle.config import GripperConfig, RobotConfig, RunConfig, SceneConfig, SimConfig, build, resolve
 from pbtangle.experiment import stage
-from pbtangle.materials.pile import pour
+from pbtangle.materials.pile import Pile, pour
 from pbtangle.materials.staples import StapleMaterial
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.robot import PlateGeometry
@@ -91,3 +91,37 @@ def test_only_items_beyond_the_plates_reach_and_margin_rest():
     assert out_of_reach(Items, spread, plates, margin=0.005) == [4]
     turned = PickPlan(x=0.0, y=0.0, yaw=np.pi / 2, aperture=0.04)  # opening along y now
     assert out_of_reach(Items, turned, plates, margin=0.005) == [2, 3]
+
+
+def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):
+    """Strand A lies between the plates; strand B lies across it 35 mm to the side, beyond
+    the plates' width.  Only A is gripped; B comes up hooked on A's protrusions, and the
+    record counts it as entangled, not between."""
+    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20"]))
+    herb = build(run.material)
+    with stage(run) as st:
+        container, client = st.scene.container, st.world.client
+        x, y, floor = container.centre[0], container.centre[1], container.floor_z
+        reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
+        along_y, along_x = [-0.7071068, 0.0, 0.0, 0.7071068], [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along y, along x
+        poses = np.array([[x, y, floor + reach + 0.0005], [x, y + 0.035, floor + 3 * reach + 0.001]])
+        gripped, carried = herb.create_items(client, poses, np.array([along_y, along_x]))
+        pile = Pile(st.world, container, [gripped, carried], herb.item_masses(2))
+        assert pile.settle(run.sim).settled
+        touches = []
+        stepping = st.robot.step
+
+        def step(steps, after=None):  # every contact between the robot and B, all through the pick
+            stepping(steps, after=after)
+            touches.extend(client.getContactPoints(bodyA=st.robot.body, bodyB=carried))
+
+        st.robot.step = step
+        scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
+        record = run_pick(
+            run, st.robot, pile, PickPlan(x=x, y=y, yaw=0.0, aperture=0.020), scale, np.random.default_rng(0),
+            experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
+        )
+        assert touches == []
+        assert record.valid, record.invalid_reason
+        assert (record.n_lifted, record.n_between, record.n_entangled) == (2, 1, 1)
+        assert record.true_mass_g == pytest.approx(2 * herb.strand_mass)
