@@ -146,6 +146,7 @@ def run_trials(cfg, output_dir: Path, experiment: str = "default", progress: boo
 
     open_area = run.scene.kind == "open_area"
     check_fits(material, reform_geometry(run.scene)[1] if open_area else container_for(run.scene))
+    job_aperture(run)  # a missing or refused skill model stops here, before any physics
     snapshot, pile_wall = (None, 0.0) if open_area else settled_pile(run, material, cache)
     version = code_version()
     meta = {

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from pbtangle.config import ConfigError, resolve
-from pbtangle.experiment import job_aperture, trial_seed
+from pbtangle.experiment import job_aperture, run_trials, trial_seed
 from pbtangle.skill import make_model
 
 
@@ -38,3 +38,10 @@ def test_a_target_mass_without_a_model_stops_naming_the_field(compose_config, tm
     run = resolve(compose_config(["target_mass=10", f"skill.model={tmp_path / 'missing.json'}"]))
     with pytest.raises(ConfigError, match="skill.model: cannot read"):
         job_aperture(run)
+
+
+def test_a_missing_model_stops_the_job_before_any_pile_forms(compose_config, tmp_path):
+    cfg = compose_config(["target_mass=10", f"skill.model={tmp_path / 'missing.json'}", f"pile_cache={tmp_path / 'piles'}"])
+    with pytest.raises(ConfigError, match="skill.model: cannot read"):
+        run_trials(cfg, tmp_path / "job", progress=False)
+    assert not (tmp_path / "piles").exists() and not (tmp_path / "job" / "trials.csv").exists()
