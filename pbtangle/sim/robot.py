@@ -25,7 +25,7 @@ ARM_JOINTS = tuple(f"right_j{i}" for i in range(7))
 PLATE_JOINTS = ("left_plate_joint", "right_plate_joint")
 TOOL_LINK = "tool_tip"
 STALL_TRAVEL = 5e-5  # m of aperture change over the stall window below which the servo has stalled
-YIELD_STEP = 2e-5  # m the wrist rises per 1 ms step while the plate tips bear more than the press limit (20 mm/s)
+YIELD_SPEED = 0.16  # m/s the wrist rises while the plate tips bear more than the press limit (0.02 mm per 0.125 ms grip step)
 IK_TOLERANCE = 2e-4  # m: IK solutions are refined until the tool point is this close
 
 
@@ -286,7 +286,7 @@ class Robot:
         for _ in range(self.world.steps_for(max_time)):
             self.step(1, after=after)
             if press_limit is not None and self.plate_vertical_force() > press_limit:
-                self.raise_tool(YIELD_STEP)
+                self.raise_tool(YIELD_SPEED * self.world.time_step)
             history.append(self.aperture())
             if len(history) > window and abs(history[0] - history[-1]) < STALL_TRAVEL:
                 return
