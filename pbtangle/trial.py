@@ -118,19 +118,31 @@ def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
                 if other in hanging and other not in held:
                     held.add(other)
                     queue.append(other)
-    position, rotation = robot.tool_pose()
-    between = [
-        b for b in held if b in touching or _between_plates(robot, position, rotation, client.getBasePositionAndOrientation(b)[0])
-    ]
+    between = [b for b in held if b in touching or between_plates(robot, b)]
     entangled = [b for b in held if b not in set(between)]
     return Lifted(sorted(held), sorted(between), sorted(entangled), worst, plate_overlap)
 
 
-def _between_plates(robot: Robot, position: np.ndarray, rotation: np.ndarray, point) -> bool:
-    """Whether ``point`` lies in the volume between the two plates of a tool at ``position``, ``rotation``."""
-    local = rotation.T @ (np.asarray(point) - position)
-    half_gap = 0.5 * robot.aperture()
-    return abs(local[0]) <= half_gap and abs(local[1]) <= 0.5 * robot.plates.width and -robot.plates.length <= local[2] <= 0.0
+def between_plates(robot: Robot, body: int) -> bool:
+    """Whether any part of ``body`` (its base, or any link of a strand) lies in the volume between the plates.
+
+    The volume runs from one plate's inner face to the other's, where the plates
+    actually are (they need not sit symmetrically about the tool axis), across the
+    plate width and up the plate length from the tips.
+    """
+    client = robot.client
+    position, rotation = robot.tool_pose()
+    faces = [(rotation.T @ (np.array(client.getLinkState(robot.body, j)[4]) - position))[0] for j in robot.plate_joints]
+    low, high = min(faces), max(faces)
+    links = client.getNumJoints(body)
+    points = [client.getBasePositionAndOrientation(body)[0], *(s[0] for s in (client.getLinkStates(body, list(range(links))) if links else []))]
+    local = (np.asarray(points) - position) @ rotation
+    inside = (
+        (low <= local[:, 0]) & (local[:, 0] <= high)
+        & (np.abs(local[:, 1]) <= 0.5 * robot.plates.width)
+        & (-robot.plates.length <= local[:, 2]) & (local[:, 2] <= 0.0)
+    )
+    return bool(inside.any())
 
 
 def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: float) -> list[int]:

@@ -14,7 +14,7 @@ from pbtangle.materials.staples import StapleMaterial
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.robot import PlateGeometry
 from pbtangle.strategies import FixedPoint, PickContext, PickPlan
-from pbtangle.trial import HOLD_PENETRATION_BOUND, lifted_items, out_of_reach, run_pick
+from pbtangle.trial import HOLD_PENETRATION_BOUND, between_plates, lifted_items, out_of_reach, run_pick
 
 SMALL_BOX = SceneConfig(name="small_box", box_inner=[40.0, 40.0, 20.0])
 STAPLES = StapleMaterial(pile_mass=3.0)
@@ -125,3 +125,14 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         assert record.valid, record.invalid_reason
         assert (record.n_lifted, record.n_between, record.n_entangled) == (2, 1, 1)
         assert record.true_mass_g == pytest.approx(2 * herb.strand_mass)
+
+
+def test_a_strand_is_between_the_plates_when_any_of_its_links_is(compose_config):
+    herb = build(resolve(compose_config(["material=plastic_herb_bare"])).material)
+    with stage(RUN) as st:
+        st.robot.move_above(0.65, 0.0, 0.85, 0.0, 0.04)
+        along_y = np.array([[-0.7071068, 0.0, 0.0, 0.7071068]])  # the stem (+z) along world y, across the plate width
+        reaching = herb.create_items(st.world.client, np.array([[0.65, 0.05, 0.86]]), along_y)[0]  # 10 mm above the tips; base 50 mm out, stem reaches in
+        beside = herb.create_items(st.world.client, np.array([[0.65, 0.09, 0.86]]), along_y)[0]  # wholly beyond the plates
+        assert between_plates(st.robot, reaching)
+        assert not between_plates(st.robot, beside)
