@@ -272,14 +272,14 @@ def one_trial(
 
 
 def summary(frame: pd.DataFrame) -> str:
-    """The study's headline: picked mass mean +- s.d. over the valid, kept trials."""
-    kept = frame[frame["valid"].astype(bool) & ~frame["discarded"].astype(bool)]
+    """The study's headline: picked mass mean +- s.d. over the valid, kept trials, and what became of the others."""
+    valid = frame["valid"].astype(bool)
+    discarded = valid & frame["discarded"].astype(bool)
+    kept = frame[valid & ~discarded]
+    others = f"{int((~valid).sum())} invalid, {int(discarded.sum())} discarded (lifted nothing, SPEC 3) of {len(frame)}"
+    penetration = f"worst plate penetration {frame['max_penetration_mm'].max():.3f} mm"
     if kept.empty:
-        return f"no valid trials out of {len(frame)}"
+        return f"no kept trials: {others}; {penetration}"
     mass = kept["picked_mass_g"]
     sd = mass.std(ddof=1) if len(mass) > 1 else float("nan")
-    return (
-        f"picked mass {mass.mean():.3f} +- {sd:.3f} g over {len(kept)} valid trials "
-        f"({len(frame) - len(kept)} invalid or discarded of {len(frame)}); "
-        f"worst plate penetration {frame['max_penetration_mm'].max():.3f} mm"
-    )
+    return f"picked mass {mass.mean():.3f} +- {sd:.3f} g over {len(kept)} kept trials ({others}); {penetration}"

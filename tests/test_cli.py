@@ -47,7 +47,7 @@ def test_cli_writes_trials_and_provenance(two_runs):
     meta = json.loads((tmp / "a" / "run.json").read_text())
     assert meta["seed"] == 4 and meta["config"]["gripper"]["aperture"] == 40.0 and meta["code_version"]
     assert (tmp / "a" / ".hydra" / "config.yaml").exists()
-    assert "picked mass" in first.stdout or "no valid trials" in first.stdout
+    assert "picked mass" in first.stdout or "no kept trials" in first.stdout
 
 
 def test_same_seed_gives_identical_records_in_separate_processes(two_runs):

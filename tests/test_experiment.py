@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import pandas as pd
 import pytest
 
 from pbtangle.config import ConfigError, resolve
-from pbtangle.experiment import job_aperture, run_trials, trial_seed
+from pbtangle.experiment import job_aperture, run_trials, summary, trial_seed
 from pbtangle.skill import make_model
 
 
@@ -45,3 +46,12 @@ def test_a_missing_model_stops_the_job_before_any_pile_forms(compose_config, tmp
     with pytest.raises(ConfigError, match="skill.model: cannot read"):
         run_trials(cfg, tmp_path / "job", progress=False)
     assert not (tmp_path / "piles").exists() and not (tmp_path / "job" / "trials.csv").exists()
+
+
+def test_the_job_summary_says_what_became_of_trials_not_kept():
+    empty = pd.DataFrame({"valid": [True], "discarded": [True], "picked_mass_g": [0.0], "max_penetration_mm": [0.07]})
+    assert summary(empty).startswith("no kept trials: 0 invalid, 1 discarded (lifted nothing")
+    mixed = pd.DataFrame(
+        {"valid": [True, True, False], "discarded": [False, False, False], "picked_mass_g": [1.0, 2.0, 0.0], "max_penetration_mm": [0.07, 0.1, 0.5]}
+    )
+    assert summary(mixed).startswith("picked mass 1.500 +- 0.707 g over 2 kept trials (1 invalid, 0 discarded")
