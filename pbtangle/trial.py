@@ -118,13 +118,13 @@ def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
                 if other in hanging and other not in held:
                     held.add(other)
                     queue.append(other)
-    between = [b for b in held if b in touching or between_plates(robot, b)]
-    entangled = [b for b in held if b not in set(between)]
-    return Lifted(sorted(held), sorted(between), sorted(entangled), worst, plate_overlap)
+    between = sorted(touching | between_plates(robot, held - touching))
+    entangled = sorted(held - set(between))
+    return Lifted(sorted(held), between, entangled, worst, plate_overlap)
 
 
-def between_plates(robot: Robot, body: int) -> bool:
-    """Whether any part of ``body`` (its base, or any link of a strand) lies in the volume between the plates.
+def between_plates(robot: Robot, bodies) -> set[int]:
+    """The ``bodies`` with any part (the base, or any link of a strand) in the volume between the plates.
 
     The volume runs from one plate's inner face to the other's, where the plates
     actually are (they need not sit symmetrically about the tool axis), across the
@@ -134,15 +134,19 @@ def between_plates(robot: Robot, body: int) -> bool:
     position, rotation = robot.tool_pose()
     faces = [(rotation.T @ (np.array(client.getLinkState(robot.body, j)[4]) - position))[0] for j in robot.plate_joints]
     low, high = min(faces), max(faces)
-    links = client.getNumJoints(body)
-    points = [client.getBasePositionAndOrientation(body)[0], *(s[0] for s in (client.getLinkStates(body, list(range(links))) if links else []))]
-    local = (np.asarray(points) - position) @ rotation
-    inside = (
-        (low <= local[:, 0]) & (local[:, 0] <= high)
-        & (np.abs(local[:, 1]) <= 0.5 * robot.plates.width)
-        & (-robot.plates.length <= local[:, 2]) & (local[:, 2] <= 0.0)
-    )
-    return bool(inside.any())
+    inside = set()
+    for body in bodies:
+        links = client.getNumJoints(body)
+        points = [client.getBasePositionAndOrientation(body)[0], *(s[0] for s in (client.getLinkStates(body, list(range(links))) if links else []))]
+        local = (np.asarray(points) - position) @ rotation
+        within = (
+            (low <= local[:, 0]) & (local[:, 0] <= high)
+            & (np.abs(local[:, 1]) <= 0.5 * robot.plates.width)
+            & (-robot.plates.length <= local[:, 2]) & (local[:, 2] <= 0.0)
+        )
+        if within.any():
+            inside.add(body)
+    return inside
 
 
 def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: float) -> list[int]:

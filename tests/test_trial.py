@@ -134,5 +134,4 @@ def test_a_strand_is_between_the_plates_when_any_of_its_links_is(compose_config)
         along_y = np.array([[-0.7071068, 0.0, 0.0, 0.7071068]])  # the stem (+z) along world y, across the plate width
         reaching = herb.create_items(st.world.client, np.array([[0.65, 0.05, 0.86]]), along_y)[0]  # 10 mm above the tips; base 50 mm out, stem reaches in
         beside = herb.create_items(st.world.client, np.array([[0.65, 0.09, 0.86]]), along_y)[0]  # wholly beyond the plates
-        assert between_plates(st.robot, reaching)
-        assert not between_plates(st.robot, beside)
+        assert between_plates(st.robot, [reaching, beside]) == {reaching}
