@@ -68,6 +68,7 @@ class TrialRecord:
     final_aperture_mm: float
     tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
     wrist_rise_mm: float  # how far the wrist gave upward during the close (items bearing on the tips, robot.press_limit)
+    n_engaged: int  # items with any part between the plates, above their tips, when the close starts
     plate_force_n: float
     x: float
     y: float
@@ -205,6 +206,7 @@ def run_pick(
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
             robot.open_to(plan.spread_width, after=after)
+        engaged = len(between_plates(robot, pile.bodies))
         robot.close(pile.bodies, after=after, press_limit=cfg.robot.press_limit)
         wrist_rise = robot.tool_pose()[0][2] - floor - insertion_depth
         final_aperture = robot.aperture()
@@ -255,6 +257,7 @@ def run_pick(
         final_aperture_mm=final_aperture / MM,
         tip_height_mm=insertion_depth / MM,
         wrist_rise_mm=wrist_rise / MM,
+        n_engaged=engaged,
         plate_force_n=force,
         wall_s=time.perf_counter() - wall_start,
         sim_s=world.sim_time - sim_start,

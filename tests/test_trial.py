@@ -124,6 +124,7 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         assert touches == []
         assert record.valid, record.invalid_reason
         assert (record.n_lifted, record.n_between, record.n_entangled) == (2, 1, 1)
+        assert record.n_engaged == 1  # only A was between the plates when they began to close
         assert record.true_mass_g == pytest.approx(2 * herb.strand_mass)
 
 
