@@ -39,6 +39,11 @@ class Lifted:
     worst_plate_overlap: float  # m, deepest plate-item overlap of the lifted ones, at the reading
 
 
+# Columns that time this machine, not the simulation: the same config and seed give the
+# same rows except in these.
+TIMING_COLUMNS = ("wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s")
+
+
 @dataclass
 class TrialRecord:
     """One row of trials.csv (ARCHITECTURE.md: the TrialRecord contract)."""

@@ -10,8 +10,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from pbtangle.trial import TIMING_COLUMNS
+
 TINY = ["material.pile_mass=1.5", "trials=2", "seed=4"]
-TIMING = ["wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s"]
 
 
 def run_cli(tmp: Path, name: str, *overrides: str) -> subprocess.CompletedProcess:
@@ -53,8 +54,8 @@ def test_cli_writes_trials_and_provenance(two_runs):
 def test_same_seed_gives_identical_records_in_separate_processes(two_runs):
     tmp, first, second = two_runs
     assert second.returncode == 0, second.stderr[-3000:]
-    a = pd.read_csv(tmp / "a" / "trials.csv").drop(columns=TIMING)
-    b = pd.read_csv(tmp / "b" / "trials.csv").drop(columns=TIMING)
+    a = pd.read_csv(tmp / "a" / "trials.csv").drop(columns=list(TIMING_COLUMNS))
+    b = pd.read_csv(tmp / "b" / "trials.csv").drop(columns=list(TIMING_COLUMNS))
     pd.testing.assert_frame_equal(a, b)
 
 
@@ -66,7 +67,7 @@ def test_an_interrupted_run_resumes_without_losing_finished_trials(tmp_path):
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     frame = pd.read_csv(tmp_path / "r" / "trials.csv")
     assert list(frame["trial"]) == [0, 1]
-    pd.testing.assert_frame_equal(frame.iloc[:1].drop(columns=TIMING), first_row.drop(columns=TIMING))
+    pd.testing.assert_frame_equal(frame.iloc[:1].drop(columns=list(TIMING_COLUMNS)), first_row.drop(columns=list(TIMING_COLUMNS)))
 
 
 def test_bad_value_stops_with_one_clear_message(tmp_path):

@@ -23,11 +23,11 @@ from hydra.core.global_hydra import GlobalHydra
 
 from pbtangle.config import register
 from pbtangle.sim.assets import resource_dir
+from pbtangle.trial import TIMING_COLUMNS
 
 CHEAP = ["material.pile_mass=1.5", "trials=1", "seed=4"]
 SWEEP = ["strategy=fp,random"]  # two jobs
 ONE_AT_A_TIME = ["hydra.sweeper.max_batch_size=1"]
-TIMING = ["wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s"]
 HAVE_RAY = importlib.util.find_spec("hydra_plugins.hydra_ray_launcher") is not None
 
 
@@ -144,8 +144,8 @@ def test_a_job_after_another_in_the_same_process_gives_the_rows_of_a_fresh_proce
     assert_one_row_per_job(reused, reused_out)
     assert fresh.returncode == 0, fresh.stderr[-3000:]
     for strategy in ("fp", "random"):
-        a = rows_by_strategy(fresh_out)[strategy].drop(columns=TIMING)
-        b = rows_by_strategy(reused_out)[strategy].drop(columns=TIMING)
+        a = rows_by_strategy(fresh_out)[strategy].drop(columns=list(TIMING_COLUMNS))
+        b = rows_by_strategy(reused_out)[strategy].drop(columns=list(TIMING_COLUMNS))
         pd.testing.assert_frame_equal(a, b)
 
 
