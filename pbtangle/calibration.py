@@ -126,7 +126,7 @@ def herbs_fit(trials: pd.DataFrame, target: dict) -> Fit:
         if not math.isfinite(gap):
             loss += MISSING**2
             passed = False
-        elif gap <= 0:
+        elif gap <= 0:  # how far bare strands out-pick leafy ones, in the same 20 % units as the ratio
             loss += ORDER + (-gap / target["variance_ratio_tolerance"]) ** 2
             passed = False
         rows.append(row)

@@ -39,8 +39,8 @@ class Lifted:
     worst_plate_overlap: float  # m, deepest plate-item overlap of the lifted ones, at the reading
 
 
-# Columns that time this machine, not the simulation: the same config and seed give the
-# same rows except in these.
+# The timing columns: the same config and seed give the same rows except in these (the
+# wall and physics times depend on the machine; sim_s is listed with them as a timing).
 TIMING_COLUMNS = ("wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s")
 
 
