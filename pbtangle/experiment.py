@@ -56,9 +56,9 @@ class Stage:
 
 
 @contextlib.contextmanager
-def stage(run: RunConfig) -> Iterator[Stage]:
-    """A fresh world with the scene and the robot (parked high above it)."""
-    with physics_client(run.sim) as client:
+def stage(run: RunConfig, deformable: bool = False) -> Iterator[Stage]:
+    """A fresh world with the scene and the robot (parked high above it); ``deformable`` as the material needs."""
+    with physics_client(run.sim, deformable) as client:
         world = World(client, run.sim)
         scene = build_scene(client, run.scene)
         robot = Robot(world, run.robot, run.gripper)
@@ -95,7 +95,7 @@ def settled_pile(run: RunConfig, material, cache: Path | None) -> tuple[PileSnap
     if path is not None and path.exists():
         return PileSnapshot.load(path), 0.0
     start = time.perf_counter()
-    with stage(run) as st:
+    with stage(run, material.deformable) as st:
         pile = pour(st.world, st.scene.container, material, run.sim, np.random.default_rng([run.seed, 0]))
         snapshot = pile.snapshot()
     if path is not None:
@@ -205,7 +205,7 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
     if path is not None and path.exists():
         return PileSnapshot.load(path), 0.0
     rng = np.random.default_rng([*seed, 0])
-    with stage(run) as st:
+    with stage(run, material.deformable) as st:
         if st.scene.reform is not None:
             pile = reform(st.world, st.scene, material, run.sim, rng)
         else:
@@ -233,7 +233,7 @@ def one_trial(
     snapshot, preparing = trial_pile(run, material, base, trial, cache)
     rng = np.random.default_rng([*trial_seed(run, trial), 1])
     aperture_mm = job_aperture(run)
-    with stage(run) as st:
+    with stage(run, material.deformable) as st:
         pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
         container = st.scene.container
         context = PickContext(

@@ -17,8 +17,9 @@ import numpy as np
 
 from pbtangle.config import MM, RunConfig
 from pbtangle.materials.friction import plate_surface
-from pbtangle.materials.pile import Pile, body_bounds
+from pbtangle.materials.pile import Pile, body_bounds, item_points
 from pbtangle.scale import ScaleModel
+from pbtangle.sim import soft
 from pbtangle.sim.resting import RestingItems
 from pbtangle.sim.robot import PlateGeometry, Robot
 from pbtangle.strategies import PickPlan
@@ -92,11 +93,11 @@ class TrialRecord:
 
 
 class PenetrationMonitor:
-    """Deepest plate-item overlap seen over every stepped moment of a trial."""
+    """Deepest plate-item overlap seen over every stepped moment of a trial (soft parts of items included)."""
 
     def __init__(self, robot: Robot, items: list[int]):
         self.robot = robot
-        self.items = frozenset(items)
+        self.items = frozenset(soft.owners(robot.client, items))
         self.worst = 0.0
 
     def __call__(self) -> None:
@@ -106,20 +107,24 @@ class PenetrationMonitor:
 
 
 def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
-    """Items held up by the gripper, found through the contact graph from the plates."""
+    """Items held up by the gripper, found through the contact graph from the plates.
+
+    An item's soft parts (cloth leaves) are the item: a contact on one is a contact on
+    it, so a strand is found once, whichever of its bodies touches, and weighs once.
+    """
     client = robot.client
-    item_set = set(pile.bodies)
+    owner = soft.owners(client, pile.bodies)
     aabb_min = {b: body_bounds(client, b)[0][2] for b in pile.bodies}
     hanging = {b for b in pile.bodies if aabb_min[b] > pile_top + HANG_CLEARANCE}
-    plate_points = [cp for cp in robot.plate_contacts() if cp[2] in hanging]
-    touching = {cp[2] for cp in plate_points}
+    plate_points = [cp for cp in robot.plate_contacts() if owner.get(cp[2]) in hanging]
+    touching = {owner[cp[2]] for cp in plate_points}
     plate_overlap = max([0.0, *(-cp[8] for cp in plate_points)])
     held, queue, worst = set(touching), deque(touching), 0.0
     while queue:
         body = queue.popleft()
-        for cp in client.getContactPoints(bodyA=body):
-            other = cp[2]
-            if other in item_set:
+        for cp in (cp for part in [body, *soft.attached(client, body)] for cp in client.getContactPoints(bodyA=part)):
+            other = owner.get(cp[2])
+            if other is not None:
                 worst = max(worst, -cp[8])
                 if other in hanging and other not in held:
                     held.add(other)
@@ -130,7 +135,7 @@ def lifted_items(robot: Robot, pile: Pile, pile_top: float) -> Lifted:
 
 
 def between_plates(robot: Robot, bodies) -> set[int]:
-    """The ``bodies`` with any part (the base, or any link of a strand) in the volume between the plates.
+    """The ``bodies`` with any part (the base, any link of a strand, any node of its soft leaves) between the plates.
 
     The volume runs from one plate's inner face to the other's, where the plates
     actually are (they need not sit symmetrically about the tool axis), across the
@@ -142,9 +147,7 @@ def between_plates(robot: Robot, bodies) -> set[int]:
     low, high = min(faces), max(faces)
     inside = set()
     for body in bodies:
-        links = client.getNumJoints(body)
-        points = [client.getBasePositionAndOrientation(body)[0], *(s[0] for s in (client.getLinkStates(body, list(range(links))) if links else []))]
-        local = (np.asarray(points) - position) @ rotation
+        local = (item_points(client, body) - position) @ rotation
         within = (
             (low <= local[:, 0]) & (local[:, 0] <= high)
             & (np.abs(local[:, 1]) <= 0.5 * robot.plates.width)

@@ -29,3 +29,4 @@ plate_friction: 0.5          # leaf on the aluminium plates, HARDWARE.md EST 0.3
 identical_strands: false     # natural variation (SPEC 3)
 seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
 bulk_packing: 0.06           # EST: only for the fit-in-box check
+soft_leaves: false           # true: blades as cloth patches anchored to the stem (blades only; ~7x slower and leaky, README "Soft leaves")

@@ -28,3 +28,4 @@ plate_friction: 0.4          # strand on the aluminium plates (EST, within the p
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch
 bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check
+soft_leaves: false           # leaves are capsules: soft (cloth) leaves need leaf_shape blade (README "Soft leaves")

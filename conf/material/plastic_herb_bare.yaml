@@ -20,3 +20,4 @@ plate_friction: 0.4          # strand on the aluminium plates (EST, within the p
 identical_strands: true      # SPEC 3
 seed: 0
 bulk_packing: 0.03           # EST: only for the fit-in-box check
+soft_leaves: false           # no leaves to soften (soft leaves need leaf_shape blade)

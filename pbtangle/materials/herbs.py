@@ -24,6 +24,12 @@ same strands in any order and in any world.  A world records which strands it ho
 (body user data), so the n-th strand created in a world is always strand n: a pile
 poured in waves and the same pile rebuilt from a snapshot get the same strands, and
 ``item_masses(count)`` lists their real masses.
+
+Soft leaves (``soft_leaves: true``, blades only): every protrusion is instead a cloth
+patch of the blade's length, width and mass (:mod:`pbtangle.sim.soft`), pinned along
+its root row to the stem link it grows from; the multibody holds the stem alone, and
+the world must be a deformable one (``deformable``).  The stem's links weigh what they
+weigh with rigid leaves, so a strand's mass is the same either way.
 """
 
 from __future__ import annotations
@@ -37,12 +43,18 @@ from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import MM, require
 from pbtangle.materials.friction import check_pair, item_surface
+from pbtangle.sim import soft
 
 MAX_LINKS = 127  # PyBullet multibody limit (MAX_DEGREE_OF_FREEDOM 128)
 GOLDEN_ANGLE = math.pi * (3 - math.sqrt(5))  # azimuth step between successive protrusions
 STRAND_KEY = "pbtangle.herb_strand"  # body user data: this body is a strand of a herb pile
 TRUNCATE_SD = 2.0  # natural variation is a normal truncated at mean +- 2 sd (HARDWARE.md ranges read as +- 2 sd)
 LEAF_SHAPES = ("capsule", "blade")
+# Soft leaves (EST, not calibrated against protrusion_stiffness): a 4 x 3 node patch of mass springs.
+SOFT_LEAF_NODES = (4, 3)  # nodes along the leaf, across it (PHYSICS-NOTES.md: keep soft meshes small)
+SOFT_LEAF_SPRING = 10.0  # N/m, stretch springs between neighbouring nodes
+SOFT_LEAF_BENDING = 1.0  # N/m, bending springs (nodes two apart)
+SOFT_LEAF_DAMPING = 0.01  # spring damping
 
 
 @dataclass(frozen=True)
@@ -125,6 +137,7 @@ class HerbMaterial:
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
     bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check
+    soft_leaves: bool = False  # blades as cloth patches anchored to the stem (needs a deformable world)
 
     def __post_init__(self) -> None:
         require(self.pile_mass > 0, "material.pile_mass", f"{self.pile_mass} g must be positive")
@@ -146,6 +159,12 @@ class HerbMaterial:
         )
         require(self.protrusions >= 0 and self.protrusions_sd >= 0, "material.protrusions", "counts must not be negative")
         require(self.leaf_shape in LEAF_SHAPES, "material.leaf_shape", f"{self.leaf_shape!r} is not one of {LEAF_SHAPES}")
+        require(isinstance(self.soft_leaves, bool), "material.soft_leaves", f"{self.soft_leaves!r} must be true or false")
+        require(
+            not self.soft_leaves or self.leaf_shape == "blade",
+            "material.soft_leaves",
+            f"soft leaves are cloth patches of a blade's length and width; leaf_shape is {self.leaf_shape!r}, not 'blade'",
+        )
         require(
             self.protrusion_width > 0 and self.protrusion_thickness > 0,
             "material.protrusion_thickness",
@@ -251,6 +270,11 @@ class HerbMaterial:
     def discard_empty(self) -> bool:
         """SPEC 3 discards empty picks for staples only."""
         return False
+
+    @property
+    def deformable(self) -> bool:
+        """Whether the world must be a deformable one (:func:`pbtangle.sim.client.physics_client`): soft leaves."""
+        return self.soft_leaves and self.max_protrusions > 0
 
     # --- geometry ---------------------------------------------------------------------
 
@@ -358,7 +382,11 @@ class HerbMaterial:
     # --- bodies -----------------------------------------------------------------------
 
     def create_items(self, client: BulletClient, positions: np.ndarray, orientations: np.ndarray) -> list[int]:
-        """One strand multibody per row of ``positions`` (m, the base centre) and ``orientations`` (xyzw)."""
+        """One strand multibody per row of ``positions`` (m, the base centre) and ``orientations`` (xyzw).
+
+        With soft leaves, each strand's cloth leaves are separate bodies, listed by
+        :func:`pbtangle.sim.soft.attached`; the returned ids are the strands.
+        """
         first = sum(
             client.getUserDataId(client.getBodyUniqueId(i), STRAND_KEY) >= 0 for i in range(client.getNumBodies())
         )
@@ -393,6 +421,9 @@ class HerbMaterial:
         parts = self.parts(strand)
         density = strand.mass / sum(p.volume for p in parts)
         base, links = parts[0], parts[1:]
+        leaves = [p for p in links if p.shape != "stem"] if self.soft_leaves else []
+        if leaves:
+            links = links[: len(links) - len(leaves)]  # the protrusions come last: the stem links keep their indices
         base_shape, base_visual = self._shape(client, base, shapes)
         link_shapes = [self._shape(client, p, shapes) for p in links]
         body = client.createMultiBody(
@@ -428,4 +459,37 @@ class HerbMaterial:
             positionGains=[self.joint_spring_back] * len(links),
             velocityGains=[self.joint_damping] * len(links),
         )
+        soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])
         return body
+
+    def _create_leaf(self, client: BulletClient, body: int, leaf: Link, density: float, stem_links: int) -> int:
+        """A cloth patch where the blade ``leaf`` would be, its root row anchored to the stem link it grows from."""
+        along, across = SOFT_LEAF_NODES
+        if leaf.parent < 0:
+            frame = client.getBasePositionAndOrientation(body)
+        else:
+            frame = client.getLinkState(body, leaf.parent, computeForwardKinematics=1)[4:6]
+        position, orientation = client.multiplyTransforms(*frame, leaf.position, leaf.orientation)
+        cloth = client.loadSoftBody(
+            str(soft.patch_mesh(leaf.length, self.protrusion_width * MM, along, across)),
+            basePosition=position,
+            baseOrientation=orientation,
+            mass=density * leaf.volume,
+            collisionMargin=self.protrusion_thickness * MM / 2,
+            useMassSpring=1,
+            useBendingSprings=1,
+            useNeoHookean=0,
+            springElasticStiffness=SOFT_LEAF_SPRING,
+            springBendingStiffness=SOFT_LEAF_BENDING,
+            springDampingStiffness=SOFT_LEAF_DAMPING,
+            useSelfCollision=0,
+            useFaceContact=1,
+            frictionCoeff=item_surface(self.friction),
+        )
+        for node in range(across):  # the root row, across the blade where it meets the stem (as the rigid blade)
+            client.createSoftBodyAnchor(cloth, node, body, leaf.parent)
+        # The root lies on these links: a contact there pushes the cloth but not the stem back
+        # (measured: the strand then drifts in free fall), so they do not collide.
+        for link in {leaf.parent, *(i for i in leaf.beside if i < stem_links)}:
+            client.setCollisionFilterPair(cloth, body, -1, link, 0)
+        return cloth

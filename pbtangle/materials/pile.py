@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from pbtangle.config import SceneConfig, SimConfig
+from pbtangle.sim import soft
 from pbtangle.sim.scene import Container, Scene
 from pbtangle.sim.world import World
 
@@ -199,13 +200,14 @@ class PileSnapshot:
 
 
 def body_bounds(client, body: int) -> tuple[np.ndarray, np.ndarray]:
-    """Axis-aligned bounds of a whole body: its base and every link (getAABB alone covers one link)."""
+    """Axis-aligned bounds of a whole body: its base, every link and its soft parts (getAABB alone covers one link)."""
     boxes = [client.getAABB(body, link) for link in range(-1, client.getNumJoints(body))]
+    boxes += [client.getAABB(part) for part in soft.attached(client, body)]
     return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
 
 def body_speed(client, body: int) -> float:
-    """Fastest linear speed of the base or any link of ``body`` (m/s)."""
+    """Fastest linear speed of the base or any link of ``body`` (m/s); soft parts report no speed (their anchors' counts)."""
     fastest = float(np.linalg.norm(client.getBaseVelocity(body)[0]))
     links = client.getNumJoints(body)
     if links:
@@ -339,12 +341,12 @@ def pour(world: World, container: Container, material, sim: SimConfig, rng: np.r
 
 
 def item_points(client, body: int) -> np.ndarray:
-    """World positions of the base and every link frame of ``body``, (n, 3)."""
+    """World positions of the base, every link frame and every soft-part node of ``body``, (n, 3)."""
     points = [client.getBasePositionAndOrientation(body)[0]]
     links = client.getNumJoints(body)
     if links:
         points.extend(state[0] for state in client.getLinkStates(body, range(links)))
-    return np.array(points)
+    return np.concatenate([np.array(points), soft.attached_points(client, body)])
 
 
 def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.Generator) -> Pile:

@@ -94,6 +94,11 @@ class StapleMaterial:
         return True
 
     @property
+    def deformable(self) -> bool:
+        """Staples are rigid: no deformable world (:func:`pbtangle.sim.client.physics_client`)."""
+        return False
+
+    @property
     def protrusion_length_mm(self) -> float:
         return self.protrusion_length
 

@@ -31,10 +31,17 @@ def configure(client: BulletClient, settings: SimConfig) -> None:
 
 
 @contextlib.contextmanager
-def physics_client(settings: SimConfig) -> Iterator[BulletClient]:
-    """A headless (DIRECT) client, configured, and always disconnected on exit."""
+def physics_client(settings: SimConfig, deformable: bool = False) -> Iterator[BulletClient]:
+    """A headless (DIRECT) client, configured, and always disconnected on exit.
+
+    ``deformable``: a deformable world, which soft bodies (cloth leaves, :mod:`pbtangle.sim.soft`)
+    need; only then, as it steps rigid bodies through another solver pipeline.  A material
+    says whether it needs one (its ``deformable`` attribute).
+    """
     client = BulletClient(connection_mode=pybullet.DIRECT)
     try:
+        if deformable:
+            client.resetSimulation(pybullet.RESET_USE_DEFORMABLE_WORLD)
         configure(client, settings)
         yield client
     finally:

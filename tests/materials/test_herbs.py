@@ -1,4 +1,4 @@
-"""Herb strands: link counts within PyBullet's limit, masses as configured, contacts, a settling pile."""
+"""Herb strands: link counts within PyBullet's limit, masses as configured, contacts, a settling pile, soft leaves."""
 
 from __future__ import annotations
 
@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from pbtangle.config import ConfigError, SceneConfig, SimConfig, build, resolve
-from pbtangle.materials.herbs import MAX_LINKS, HerbMaterial
-from pbtangle.materials.pile import pour
+from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
+from pbtangle.materials.pile import body_speed, pour
+from pbtangle.sim import soft
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.scene import build_scene
 from pbtangle.sim.world import World
@@ -155,3 +156,80 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
         assert np.all(np.isfinite(speeds)) and speeds.max() < SIM.blowup_speed
         links = np.array([client.getLinkState(b, j)[0] for b in pile.bodies for j in range(client.getNumJoints(b))])
         assert pile.escaped() == 0 and np.all(container.contains(links, margin=0.002))
+
+
+# --- soft leaves (material.soft_leaves) ---------------------------------------------
+
+
+def soft_parsley(material) -> HerbMaterial:
+    return dataclasses.replace(material("parsley"), soft_leaves=True)
+
+
+def test_soft_leaves_need_blades_and_a_boolean(material):
+    with pytest.raises(ConfigError, match=r"^material\.soft_leaves: .*blade"):
+        dataclasses.replace(material("plastic_herb"), soft_leaves=True)
+    with pytest.raises(ConfigError, match=r"^material\.soft_leaves: .*true or false"):
+        dataclasses.replace(material("parsley"), soft_leaves="yes")
+    assert not material("parsley").deformable and soft_parsley(material).deformable
+
+
+def test_soft_leaves_from_the_command_line(compose_config):
+    herb = build(resolve(compose_config(["material=parsley", "material.soft_leaves=true"])).material)
+    assert herb.soft_leaves and herb.deformable
+
+
+def test_soft_leaves_are_cloth_anchored_to_the_stem_and_the_strand_keeps_its_mass(material):
+    herb = soft_parsley(material)
+    with physics_client(SIM, deformable=True) as client:
+        bodies = create(client, herb, 2)
+        for index, body in enumerate(bodies):
+            strand = herb.strand(index)
+            leaves = soft.attached(client, body)
+            assert client.getNumJoints(body) == herb.stem_links - 1  # the multibody is the stem alone
+            assert len(leaves) == len(strand.protrusion_lengths)
+            parts = herb.parts(strand)
+            density = strand.mass / sum(p.volume for p in parts)
+            leaf_mass = sum(density * p.volume for p in parts if p.shape == "blade")
+            assert body_mass(client, body) + leaf_mass == pytest.approx(strand.mass, rel=1e-9)
+            assert soft.owners(client, [body]) == {body: body, **{leaf: body for leaf in leaves}}
+        (third,) = herb.create_items(client, np.array([[0.0, 1.0, 0.5]]), UPRIGHT[None])  # a second wave: leaves are not strands
+        assert len(soft.attached(client, third)) == len(herb.strand(2).protrusion_lengths)
+        assert body_mass(client, third) < herb.strand(2).mass
+
+
+def roots(client, herb: HerbMaterial, body: int, index: int) -> np.ndarray:
+    """Every leaf's root-row nodes in the frame of the stem link it grows from, (n, 3) m."""
+    leaves = [p for p in herb.parts(herb.strand(index))[1:] if p.shape == "blade"]
+    points = []
+    for cloth, leaf in zip(soft.attached(client, body), leaves):
+        if leaf.parent < 0:
+            origin, turn = client.getBasePositionAndOrientation(body)
+        else:
+            origin, turn = client.getLinkState(body, leaf.parent, computeForwardKinematics=1)[4:6]
+        rotation = np.array(client.getMatrixFromQuaternion(turn)).reshape(3, 3)
+        points.extend((soft.nodes(client, cloth)[: SOFT_LEAF_NODES[1]] - origin) @ rotation)
+    return np.array(points)
+
+
+def test_soft_leaves_stay_anchored_and_finite_as_a_strand_falls_and_lands(material):
+    herb = soft_parsley(material)
+    with physics_client(SIM, deformable=True) as client:
+        floor = client.createMultiBody(0, client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.3, 0.3, 0.01]), basePosition=[0, 0, -0.01])
+        lying = np.array([[0.7071068, 0.0, 0.0, 0.7071068]])
+        (body,) = herb.create_items(client, np.array([[0.0, 0.0, 0.05]]), lying)
+        start, rooted = np.array(client.getBasePositionAndOrientation(body)[0]), roots(client, herb, body, 0)
+        assert np.allclose(np.linalg.norm(rooted[:, :2], axis=1).min(), herb.stem_radius * 1e-3)  # the root row's middle is on the stem surface
+        client.setPhysicsEngineParameter(numSolverIterations=SIM.solver_iterations)
+        for _ in range(60):  # free fall, 60 ms: the leaves must not push their own stem about
+            client.stepSimulation()
+        fallen = np.array(client.getBasePositionAndOrientation(body)[0]) - start
+        assert fallen[2] == pytest.approx(-0.5 * 9.81 * 0.06**2, rel=0.05) and np.hypot(*fallen[:2]) < 1e-4
+        for _ in range(300):  # lands on the floor and comes to rest
+            client.stepSimulation()
+        nodes = soft.attached_points(client, body)
+        assert np.all(np.isfinite(nodes))
+        assert body_speed(client, body) < 0.05
+        assert np.abs(roots(client, herb, body, 0) - rooted).max() < 1e-4  # the roots stay where they grew
+        reach = herb.size
+        assert np.all(np.linalg.norm(nodes - client.getBasePositionAndOrientation(body)[0], axis=1) < reach)
+        assert client.getContactPoints(bodyA=floor)
