@@ -44,7 +44,7 @@ def measure(pile_mass: float, picks: int, overrides=(), cache: Path | None = Non
             f"pick {trial}: trial {record.trial_wall_s:.1f} s, pick {record.wall_s:.1f} s wall, "
             f"{record.physics_s:.1f} s in physics steps (wall/physics {record.wall_s / record.physics_s:.3f}), "
             f"{record.sim_s:.3f} s simulated; {record.awake_items} items awake ({record.woken_items} woken); "
-            f"tips {record.tip_height_mm:.1f} mm above the floor (+{record.wrist_rise_mm:.1f}), {record.n_engaged} items between them; lifted {record.n_lifted} ({record.true_mass_g:.2f} g), "
+            f"tips {record.tip_height_mm:.1f} mm above the floor (wrist gave {record.wrist_give_mm:.1f}), {record.n_engaged} items between them; lifted {record.n_lifted} ({record.true_mass_g:.2f} g), "
             f"max penetration {record.max_penetration_mm:.3f} mm{'' if record.valid else '; INVALID: ' + record.invalid_reason}"
         )
     trial_s = statistics.median(r.trial_wall_s for r in records)

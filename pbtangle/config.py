@@ -66,6 +66,7 @@ class Refinement:
     substeps: int
     solver_iterations: int
     contact_erp: float
+    split_impulse: bool
 
 
 @dataclass
@@ -82,6 +83,7 @@ class SimConfig:
     grip_substeps: int = 8  # steps per time_step while the plates squeeze
     grip_solver_iterations: int = 100
     grip_contact_erp: float = 0.8
+    grip_split_impulse: bool = True  # overlaps are undone without adding speed (no wire thrown out from under a tip)
     rest_margin: float | None = 5.0  # mm beyond the plates' reach where settled rigid items rest until touched; null: none rest
     wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
     wake_check_time: float = 5e-4  # s between checks of the wake rule
@@ -101,7 +103,7 @@ class SimConfig:
 
     @property
     def grip_refinement(self) -> Refinement:
-        return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp)
+        return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp, self.grip_split_impulse)
 
 
 SCENE_KINDS = ("box", "open_area")
@@ -175,18 +177,19 @@ class RobotConfig:
     base: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, pedestal on the floor
     neutral: list[float] = field(default_factory=lambda: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, 3.3161])
     approach_clearance: float = 3.0  # mm above the highest item before lowering
-    lower_speed: float = 0.05  # m/s
+    lower_speed: float = 0.02  # m/s
     lift_speed: float = 0.2  # m/s
+    max_acceleration: float = 1.0  # m/s^2 of the tool along a straight-line move
     lift_height: float = 40.0  # mm above the pile top: where the scale is read
-    tip_clearance: float = 0.5  # mm between plate tips and the container floor at insertion
-    press_limit: float = 10.0  # N: the most the arm presses the plate tips down: it halts a descent there, and rises during the close
-    backoff: float = 0.5  # mm the tool retracts after a halted descent, to free what the tips pressed
+    tip_clearance: float = 0.1  # mm between plate tips and the container floor at insertion
+    press_limit: float = 3.0  # N: the most the sprung mount presses the plates down; beyond it the mount gives
     hold_time: float = 0.1  # s held still at the lift height before the reading
 
     def __post_init__(self) -> None:
         require(len(self.base) == 3, "robot.base", "needs x, y, z")
         require(len(self.neutral) == 7, "robot.neutral", "needs 7 joint angles")
         require(self.lower_speed > 0 and self.lift_speed > 0, "robot.lower_speed", "speeds must be positive")
+        require(self.max_acceleration > 0, "robot.max_acceleration", f"{self.max_acceleration} m/s^2 must be positive")
         require(self.lift_height > 0, "robot.lift_height", "must be positive")
         require(self.press_limit > 0, "robot.press_limit", f"{self.press_limit} N must be positive")
 

@@ -43,7 +43,7 @@ from pbtangle.trial import TrialRecord, run_pick
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
 SNAPSHOT_FORMAT = 4  # bump when PileSnapshot or the way piles form changes (4: friction as pair coefficients), so old caches are not read
-PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "rest_margin", "wake_travel", "wake_check_time", "rest_after")
+PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "rest_margin", "wake_travel", "wake_check_time", "rest_after")
 
 
 @dataclass

@@ -73,7 +73,7 @@ class TrialRecord:
     woken_items: int  # times a moving body woke a resting item
     final_aperture_mm: float
     tip_height_mm: float  # plate tips above the floor when closing (a tangle can stop the descent)
-    wrist_rise_mm: float  # how far the wrist gave upward during the close (items bearing on the tips, robot.press_limit)
+    wrist_give_mm: float  # how far the sprung mount had given back at the end of the close (the plates pressing robot.press_limit)
     n_engaged: int  # items with any part between the plates, above their tips, when the close starts
     plate_force_n: float
     x: float
@@ -206,17 +206,13 @@ def run_pick(
 
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
     with world.refined(cfg.sim.grip_refinement):
-        inserted = robot.move_vertical(
-            floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after, stop_force=cfg.robot.press_limit
-        )
-        if not inserted:
-            robot.move_vertical(robot.halted_at + cfg.robot.backoff * MM, cfg.robot.lower_speed, after=after)
+        robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after)
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
             robot.open_to(plan.spread_width, after=after)
         engaged = len(between_plates(robot, pile.bodies))
-        robot.close(pile.bodies, after=after, press_limit=cfg.robot.press_limit)
-        wrist_rise = robot.tool_pose()[0][2] - floor - insertion_depth
+        robot.close(pile.bodies, after=after)
+        wrist_give = robot.wrist_give()
         final_aperture = robot.aperture()
         robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=after)
         robot.step(world.steps_for(cfg.robot.hold_time), after=after)
@@ -264,7 +260,7 @@ def run_pick(
         woken_items=resting.woken,
         final_aperture_mm=final_aperture / MM,
         tip_height_mm=insertion_depth / MM,
-        wrist_rise_mm=wrist_rise / MM,
+        wrist_give_mm=wrist_give / MM,
         n_engaged=engaged,
         plate_force_n=force,
         wall_s=time.perf_counter() - wall_start,

@@ -17,6 +17,7 @@ experiment:
   part_overrides:
     - material.pile_mass=1.5
     - scene.vibration_sim_time=0.05
+    - robot.lower_speed=0.05   # the pipeline, not a measurement: herb descents at the default 2 cm/s cost ~40 % of CI
 trials_scale: 0.01
 sweep_limit: 2
 models_dir: ${hydra:runtime.output_dir}/models

@@ -3,11 +3,14 @@ name: sawyer_actobotics
 base: [0.0, 0.0, 0.0]      # pedestal on the floor; the arm base stands 0.91 m up (HARDWARE.md)
 neutral: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, 3.3161]   # HARDWARE.md neutral pose, IK seed
 approach_clearance: 3.0    # mm above the pile top where the stepped descent starts (free space above)
-lower_speed: 0.05          # m/s into the pile (slow enough that a halted arm stops within ~0.1 mm)
+lower_speed: 0.02          # m/s into the pile, EST; at 0.05 the plates hit wires hard enough (25-60 N impulses) to overlap them 0.29-0.33 mm
 lift_speed: 0.2            # m/s out of it
+max_acceleration: 1.0      # m/s^2, EST: the tool speeds up and slows down this hard on a straight-line move
+                           # (a trajectory, not a jump to full speed, which is 20 g in one 1 ms step)
 lift_height: 40.0          # mm above the pile top: the fixed height where the mass is read (SPEC 2)
-tip_clearance: 0.5         # mm: plate tips "just touch" the floor (SPEC 4.1) without grinding it
-press_limit: 10.0          # N, EST: the most the arm (series-elastic joints) presses the plate tips down: a descent
-                           # halts there, and while the plates close the wrist rises instead of pressing harder
-backoff: 0.5               # mm retract after a halted descent, freeing what the tips pressed on
+tip_clearance: 0.1         # mm: plate tips "just touch" the floor (SPEC 4.1); at 0.5 they ride over every wire on it
+press_limit: 3.0           # N, EST: the gripper hangs on a sprung mount (the Sawyer's series-elastic give) that presses
+                           # the plates down with at most this; the arm lowers to tip_clearance and the mount gives.
+                           # Measured: PyBullet holds a plate on 3 crossed wires at 3 N (0.10 mm overlap), not at 10 N
+                           # (the plate passes through them or they fly apart, at 100-300 solver iterations)
 hold_time: 0.1             # s still at the lift height before the reading (loose items drop)

@@ -14,6 +14,8 @@ from pathlib import Path
 import pbtangle
 
 RESOURCE_NAMES = frozenset({"conf", "urdf"})
+WRIST_JOINT = "gripper_mount"  # right_hand -> gripper_base: the sprung mount (see mounted_robot_urdf)
+WRIST_TRAVEL = 0.03  # m the mount can give back toward the arm
 
 
 def resource_dir(name: str) -> Path:
@@ -48,9 +50,13 @@ def _load(path: Path) -> ET.Element:
 def mounted_robot_urdf() -> Path:
     """One URDF of the Sawyer with the Actobotics gripper on its flange.
 
-    PyBullet cannot attach one loaded body to another rigidly without a constraint (which
-    is soft and adds solver work), so the two descriptions are merged into one tree joined
-    by the fixed joint ``gripper_mount`` (``right_hand`` -> ``gripper_base``).  The result is
+    PyBullet cannot attach one loaded body to another without a constraint (which is soft
+    and adds solver work), so the two descriptions are merged into one tree joined by
+    ``gripper_mount`` (``right_hand`` -> ``gripper_base``).  The mount is the arm's give:
+    a prismatic joint along the tool axis that the robot holds at 0 (fully out) with at
+    most the press limit, so the plates push on a pile with no more than that, and an
+    impact meets the gripper's mass, not the arm's (the Sawyer's series-elastic joints;
+    :class:`pbtangle.sim.robot.Robot`).  It can give ``WRIST_TRAVEL`` back toward the arm.  The result is
     cached under ``tempfile.gettempdir()/pbtangle-urdf`` with a name derived from its content:
     repeated calls reuse the file, and an edited source URDF yields a new one.  Writing to a
     temporary name followed by ``os.replace`` keeps concurrent processes from reading a
@@ -67,10 +73,12 @@ def mounted_robot_urdf() -> Path:
 
     robot.set("name", "sawyer_actobotics")
     robot.extend(list(gripper))
-    mount = ET.SubElement(robot, "joint", name="gripper_mount", type="fixed")
+    mount = ET.SubElement(robot, "joint", name=WRIST_JOINT, type="prismatic")
     ET.SubElement(mount, "parent", link="right_hand")
     ET.SubElement(mount, "child", link="gripper_base")
     ET.SubElement(mount, "origin", xyz="0 0 0", rpy="0 0 0")
+    ET.SubElement(mount, "axis", xyz="0 0 1")
+    ET.SubElement(mount, "limit", lower=f"{-WRIST_TRAVEL}", upper="0", effort="1000", velocity="1")
 
     ET.indent(robot)
     content = ET.tostring(robot, encoding="unicode", xml_declaration=True).encode()

@@ -4,7 +4,9 @@ Picking uses three degrees of motion (SPEC 2): the tool points straight down and
 its position and yaw change.  Moves through free space above the pile touch nothing,
 so they are made kinematically (joints reset to the IK solution); every motion that can
 touch material -- lowering into the pile, closing, spreading, lifting -- is stepped in
-the physics with the arm and plate motors doing the work.
+the physics with the arm and plate motors doing the work.  The gripper hangs on a sprung
+mount (the arm's give): the plates press on whatever is under them with at most the
+press limit, however far the arm goes down.
 """
 
 from __future__ import annotations
@@ -18,14 +20,15 @@ import yourdfpy
 from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import GripperConfig, RobotConfig
-from pbtangle.sim.assets import mounted_robot_urdf, resource_dir
+from pbtangle.sim.assets import WRIST_JOINT, mounted_robot_urdf, resource_dir
 from pbtangle.sim.world import World
 
 ARM_JOINTS = tuple(f"right_j{i}" for i in range(7))
 PLATE_JOINTS = ("left_plate_joint", "right_plate_joint")
 TOOL_LINK = "tool_tip"
 STALL_TRAVEL = 5e-5  # m of aperture change over the stall window below which the servo has stalled
-YIELD_SPEED = 0.16  # m/s the wrist rises while the plate tips bear more than the press limit (0.02 mm per 0.125 ms grip step)
+WRIST_RETURN_SPEED = 0.2  # m/s, EST: how fast the sprung mount springs back out once the load is off
+IK_WRIST_DAMPING = 1e6  # IK damping of the mount's DOF (the arm alone reaches a pose; the mount stays out)
 IK_TOLERANCE = 2e-4  # m: IK solutions are refined until the tool point is this close
 
 
@@ -48,6 +51,28 @@ class PlateGeometry:
         size = urdf.link_map["left_plate"].collisions[0].geometry.box.size
         upper = urdf.joint_map["left_plate_joint"].limit.upper
         return cls(thickness=float(size[0]), width=float(size[1]), length=float(size[2]), max_aperture=2 * upper)
+
+
+def travel_fractions(distance: float, speed: float, acceleration: float, dt: float) -> np.ndarray:
+    """Fraction of ``distance`` covered at the end of each step of ``dt``: a trapezoidal speed profile.
+
+    Constant ``acceleration`` up to ``speed``, a cruise, and the mirror-image stop; a
+    triangle when the move is too short to reach ``speed``.  The last entry is 1.
+    """
+    if distance <= 0.0:
+        return np.ones(1)
+    ramp = speed / acceleration
+    if acceleration * ramp**2 > distance:
+        ramp = math.sqrt(distance / acceleration)
+    peak = acceleration * ramp
+    total = 2 * ramp + (distance - peak * ramp) / peak
+    t = np.minimum(np.arange(1, max(1, math.ceil(total / dt - 1e-9)) + 1) * dt, total)
+    covered = np.where(
+        t < ramp,
+        0.5 * acceleration * t**2,
+        np.where(t < total - ramp, 0.5 * peak * ramp + peak * (t - ramp), distance - 0.5 * acceleration * (total - t) ** 2),
+    )
+    return covered / distance
 
 
 def down_orientation(client: BulletClient, yaw: float) -> tuple[float, ...]:
@@ -77,14 +102,14 @@ class Robot:
         names = {self.client.getJointInfo(self.body, j)[1].decode(): j for j in range(self.client.getNumJoints(self.body))}
         links = {self.client.getJointInfo(self.body, j)[12].decode(): j for j in range(self.client.getNumJoints(self.body))}
         self.arm = [names[n] for n in ARM_JOINTS]
-        self.movable = [j for j in range(self.client.getNumJoints(self.body)) if self.client.getJointInfo(self.body, j)[2] != self.client.JOINT_FIXED]
-        self.arm_columns = [self.movable.index(j) for j in self.arm]
         self.plate_joints = [names[n] for n in PLATE_JOINTS]
+        self.wrist = names[WRIST_JOINT]
+        movable = [j for j in range(self.client.getNumJoints(self.body)) if self.client.getJointInfo(self.body, j)[2] != self.client.JOINT_FIXED]
+        self.ik_damping = [IK_WRIST_DAMPING if j == self.wrist else 0.1 for j in movable]
         self.tool = links[TOOL_LINK]
         self.plate_axes = [np.array(self.client.getJointInfo(self.body, j)[13]) for j in self.plate_joints]
         self.squeezing = False
         self.held_items: frozenset[int] = frozenset()
-        self.halted_at = math.nan
         self.arm_lower = np.array([self.client.getJointInfo(self.body, j)[8] for j in self.arm])
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
@@ -94,7 +119,7 @@ class Robot:
     # --- kinematics -------------------------------------------------------------------
 
     def solve_ik(self, position: np.ndarray, yaw: float, seed: np.ndarray | None = None) -> np.ndarray:
-        """Joint angles that put the tool point at ``position``, pointing down, at ``yaw``.
+        """Joint angles that put the tool point at ``position``, pointing down, at ``yaw``, the mount at rest.
 
         PyBullet's IK starts from the body's current joint state (its ``currentPositions``
         argument does not seed it), so the search runs on a scratch state that is put
@@ -103,13 +128,21 @@ class Robot:
         """
         target = np.asarray(position, dtype=float)
         orientation = down_orientation(self.client, yaw)
-        saved = [self.client.getJointState(self.body, j)[:2] for j in self.arm]
+        joints = [*self.arm, self.wrist]
+        saved = [self.client.getJointState(self.body, j)[:2] for j in joints]
         q = np.array(self.q if seed is None else seed, dtype=float)
+        self.client.resetJointState(self.body, self.wrist, 0.0, 0.0)
         try:
             for _ in range(6):
                 self._set_arm(q)
                 solution = self.client.calculateInverseKinematics(
-                    self.body, self.tool, target.tolist(), orientation, maxNumIterations=200, residualThreshold=1e-8
+                    self.body,
+                    self.tool,
+                    target.tolist(),
+                    orientation,
+                    jointDamping=self.ik_damping,
+                    maxNumIterations=200,
+                    residualThreshold=1e-8,
                 )
                 q = np.clip(np.array(solution[:7]), self.arm_lower, self.arm_upper)
                 self._set_arm(q)
@@ -117,7 +150,7 @@ class Robot:
                 if np.linalg.norm(position_now - target) < IK_TOLERANCE:
                     return q
         finally:
-            for j, (value, velocity) in zip(self.arm, saved):
+            for j, (value, velocity) in zip(joints, saved):
                 self.client.resetJointState(self.body, j, value, velocity)
         raise IKError(f"no top-down IK solution within {IK_TOLERANCE * 1e3:.1f} mm at {target.round(4).tolist()}, yaw {yaw:.3f}")
 
@@ -130,6 +163,10 @@ class Robot:
         state = self.client.getLinkState(self.body, self.tool, computeForwardKinematics=True)
         rotation = np.array(self.client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         return np.array(state[4]), rotation
+
+    def wrist_give(self) -> float:
+        """How far (m) the sprung mount has given back toward the arm: the plates pressed the press limit there."""
+        return -self.client.getJointState(self.body, self.wrist)[0]
 
     def aperture(self) -> float:
         """Current distance between the plates' inner faces (m)."""
@@ -146,9 +183,13 @@ class Robot:
         """Place the arm and plates kinematically (a free-space move) and hold them there."""
         self.q = np.asarray(q, dtype=float)
         self._set_arm(self.q)
+        self.client.resetJointState(self.body, self.wrist, 0.0, 0.0)
         for j in self.plate_joints:
             self.client.resetJointState(self.body, j, 0.5 * aperture, 0.0)
         self._command_arm(self.q, np.zeros(7))
+        self.client.setJointMotorControl2(
+            self.body, self.wrist, self.client.POSITION_CONTROL, targetPosition=0.0, force=self.cfg.press_limit, maxVelocity=WRIST_RETURN_SPEED
+        )
         self.drive_plates(0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
 
     def move_above(self, x: float, y: float, z: float, yaw: float, aperture: float) -> None:
@@ -182,19 +223,17 @@ class Robot:
             velocityGains=[1.0] * 7,
         )
 
-    def move_vertical(self, z: float, speed: float, after=None, stop_force: float | None = None) -> bool:
-        """Straight-line tool motion to height ``z`` at ``speed``, stepped in the physics.
+    def move_vertical(self, z: float, speed: float, after=None) -> None:
+        """Straight-line tool motion to height ``z`` at up to ``speed``, stepped in the physics.
 
         Joint targets come from IK at 2 mm waypoints, interpolated per step, so the
-        tool follows the vertical line without an IK call in every step.  With
-        ``stop_force`` the move is guarded, as a real arm's insertion is: it halts
-        where the plates meet that much resistance (tangles that stop the plates
-        entering the pile, SPEC 3), and ``halted_at`` records the tool height there.
-        Returns whether the full move was made.
+        tool follows the vertical line without an IK call in every step.  The tool
+        speeds up and slows down at the arm's ``max_acceleration``, as a real arm's
+        trajectory does: a jump to full speed in one step would shake loose what the
+        plates hold (0.2 m/s in 1 ms is 20 g).
         """
         start, _ = self.tool_pose()
         distance = abs(z - start[2])
-        steps = self.world.steps_for(distance / speed)
         waypoints = max(2, int(math.ceil(distance / 0.002)) + 1)
         heights = np.linspace(start[2], z, waypoints)
         path = [self.q]
@@ -202,18 +241,11 @@ class Robot:
             path.append(self.solve_ik(np.array([start[0], start[1], h]), self.yaw, seed=path[-1]))
         path = np.array(path)
         fractions = np.linspace(0.0, 1.0, waypoints)
-        for k in range(1, steps + 1):
-            s = k / steps
+        for s in travel_fractions(distance, speed, self.cfg.max_acceleration, self.world.time_step):
             q = np.array([np.interp(s, fractions, path[:, i]) for i in range(7)])
             self._command_arm(q, (q - self.q) / self.world.time_step)
             self.q = q
             self.step(1, after=after)
-            if stop_force is not None and self.plate_vertical_force() > stop_force:
-                self.halted_at = self.tool_pose()[0][2]
-                self.q = np.array([self.client.getJointState(self.body, j)[0] for j in self.arm])
-                self._command_arm(self.q, np.zeros(7))
-                return False
-        return True
 
     def plate_vertical_force(self) -> float:
         """Upward contact force on both plates (N): what resists pushing them down."""
@@ -269,15 +301,12 @@ class Robot:
         """Advance the world with the robot's controllers running (the servo while squeezing)."""
         self.world.step(steps, before=self._servo_tick if self.squeezing else None, after=after)
 
-    def close(self, items, after=None, press_limit: float | None = None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
+    def close(self, items, after=None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
         """Close like the hobby servo: at its speed until the plates stall on the ``items`` they hold.
 
         The plates have stalled when the aperture has changed by less than 0.05 mm over
         ``stall_time``.  The servo keeps squeezing afterwards, through the lift, as the
-        real servo holds its stall torque; :meth:`open_to` ends it.  With ``press_limit``
-        the wrist gives as the real arm's series-elastic joints do: while items push the
-        plate tips up harder than that, the tool rises, instead of a rigid arm pinning a
-        wire under a tip until the solver lets it into the plate.
+        real servo holds its stall torque; :meth:`open_to` ends it.
         """
         self.squeezing = True
         self.held_items = frozenset(items)
@@ -285,21 +314,9 @@ class Robot:
         history = deque([self.aperture()], maxlen=window + 1)
         for _ in range(self.world.steps_for(max_time)):
             self.step(1, after=after)
-            if press_limit is not None and self.plate_vertical_force() > press_limit:
-                self.raise_tool(YIELD_SPEED * self.world.time_step)
             history.append(self.aperture())
             if len(history) > window and abs(history[0] - history[-1]) < STALL_TRAVEL:
                 return
-
-    def raise_tool(self, dz: float) -> None:
-        """Command the arm ``dz`` straight up from its current target, keeping the tool's orientation (one Jacobian step)."""
-        positions = [self.client.getJointState(self.body, j)[0] for j in self.movable]
-        zeros = [0.0] * len(self.movable)
-        linear, angular = self.client.calculateJacobian(self.body, self.tool, [0.0, 0.0, 0.0], positions, zeros, zeros)
-        jacobian = np.vstack([np.array(linear)[:, self.arm_columns], np.array(angular)[:, self.arm_columns]])
-        dq = np.linalg.lstsq(jacobian, np.array([0.0, 0.0, dz, 0.0, 0.0, 0.0]), rcond=None)[0]
-        self.q = self.q + dq
-        self._command_arm(self.q, np.zeros(7))
 
     def open_to(self, aperture: float, after=None) -> None:
         """Open the plates outward to ``aperture`` at the servo's speed (the spread, or a release)."""

@@ -16,6 +16,12 @@ from pybullet_utils.bullet_client import BulletClient
 from pbtangle.config import Refinement, SimConfig
 
 StepHook = Callable[[], None]
+# Split impulse undoes an overlap between rigid (maximal-coordinate) bodies by moving them
+# apart without giving them speed; Bullet uses it only for overlaps deeper than its
+# threshold (default 4 cm: in effect never, measured), otherwise the overlap is undone by
+# a velocity that stays in the body -- a wire pinned under a plate tip then flies out.
+BULLET_SPLIT_THRESHOLD = -0.04  # m, Bullet's default
+SPLIT_EVERY_OVERLAP = 0.0
 
 
 class World:
@@ -42,11 +48,14 @@ class World:
 
     @contextlib.contextmanager
     def refined(self, settings: Refinement) -> Iterator[None]:
-        """Finer steps, more solver iterations and stiffer contact ERP for a while (the grip)."""
+        """Finer steps, more solver iterations, stiffer contact ERP and split impulse for a while (the grip)."""
         coarse = self.time_step
         self.time_step = coarse / settings.substeps
         self.client.setPhysicsEngineParameter(
-            fixedTimeStep=self.time_step, numSolverIterations=settings.solver_iterations, contactERP=settings.contact_erp
+            fixedTimeStep=self.time_step,
+            numSolverIterations=settings.solver_iterations,
+            contactERP=settings.contact_erp,
+            splitImpulsePenetrationThreshold=SPLIT_EVERY_OVERLAP if settings.split_impulse else BULLET_SPLIT_THRESHOLD,
         )
         try:
             yield
@@ -56,6 +65,7 @@ class World:
                 fixedTimeStep=coarse,
                 numSolverIterations=self.settings.solver_iterations,
                 contactERP=self.settings.contact_erp,
+                splitImpulsePenetrationThreshold=BULLET_SPLIT_THRESHOLD,
             )
 
     def steps_for(self, duration: float) -> int:

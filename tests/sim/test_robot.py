@@ -9,8 +9,10 @@ import pytest
 
 from pbtangle.config import GripperConfig, RobotConfig, SimConfig
 from pbtangle.sim.client import physics_client
-from pbtangle.sim.robot import PlateGeometry, Robot
+from pbtangle.sim.robot import PlateGeometry, Robot, travel_fractions
 from pbtangle.sim.world import World
+
+GRIPPER_MASS = 0.130  # kg, urdf/actobotics_gripper.urdf
 
 
 @pytest.fixture(scope="module")
@@ -56,27 +58,34 @@ def test_vertical_move_follows_the_line(robot):
     assert np.linalg.norm(position - [0.65, 0.05, 0.82]) < 1e-3
 
 
-def test_raising_the_tool_keeps_it_pointing_down_over_the_same_spot(robot):
-    robot.move_above(0.6, -0.05, 0.85, 1.0, 0.04)
-    for _ in range(5):
-        robot.raise_tool(0.001)
-        robot.world.step(20)
-    position, rotation = robot.tool_pose()
-    assert np.linalg.norm(position - [0.6, -0.05, 0.855]) < 2e-4
-    assert math.degrees(math.acos(-rotation[2, 2])) < 0.2
-
-
-def test_the_wrist_gives_when_items_bear_on_the_closing_plates():
-    """Pressed 1 mm into a rigid block, the closing plates lift the tool until they bear less than the limit."""
+def test_the_sprung_mount_gives_instead_of_pressing_harder_than_the_limit():
+    """Lowered 5 mm past the top of a rigid block, the plates stop on it, bearing about the press limit, and the mount gives."""
     with physics_client(SimConfig()) as client:
         world = World(client, SimConfig())
-        arm = Robot(world, RobotConfig(name="sawyer_actobotics"), GripperConfig())
+        arm = Robot(world, RobotConfig(name="sawyer_actobotics", press_limit=10.0), GripperConfig())
         top = 0.80
         block = client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.05, 0.05, 0.01])
         client.createMultiBody(0, block, basePosition=[0.65, 0.0, top - 0.01])
-        arm.move_above(0.65, 0.0, top + 0.005, 0.0, 0.04)
-        arm.move_vertical(top - 0.001, 0.05)
-        assert arm.plate_vertical_force() > 10.0  # the rigid arm presses far harder than the limit
-        arm.close([], press_limit=10.0, max_time=0.2)
-        assert arm.tool_pose()[0][2] > top - 0.0002
-        assert arm.plate_vertical_force() < 10.0
+        arm.move_above(0.65, 0.0, top + 0.003, 0.0, 0.04)
+        forces = []
+        arm.move_vertical(top - 0.005, 0.05, after=lambda: forces.append(arm.plate_vertical_force()))
+        arm.step(100)
+        assert arm.tool_pose()[0][2] == pytest.approx(top, abs=1e-4)
+        assert arm.wrist_give() == pytest.approx(0.005, abs=2e-4)
+        assert arm.plate_vertical_force() == pytest.approx(10.0 + 9.81 * GRIPPER_MASS, rel=0.05)
+        assert max(forces) < 25.0  # the impact meets the gripper's 0.13 kg; the rigid arm's was 260-470 N
+        arm.move_vertical(top + 0.01, 0.2)
+        arm.step(100)
+        assert arm.wrist_give() == pytest.approx(0.0, abs=1e-5)
+        assert arm.tool_pose()[0][2] == pytest.approx(top + 0.01, abs=2e-4)
+
+
+@pytest.mark.parametrize("distance", [0.045, 0.004, 1e-4])
+def test_straight_moves_speed_up_and_slow_down_within_the_arm_limits(distance):
+    """The trapezoid never exceeds the speed or the acceleration, and ends exactly at the target, at rest."""
+    dt, speed, acceleration = 1.25e-4, 0.2, 1.0
+    covered = travel_fractions(distance, speed, acceleration, dt) * distance
+    velocity = np.diff(np.concatenate([[0.0], covered])) / dt
+    assert covered[-1] == pytest.approx(distance) and np.all(velocity >= 0)
+    assert velocity.max() <= speed + 1e-9
+    assert np.abs(np.diff(np.concatenate([[0.0], velocity, [0.0]]))).max() / dt <= acceleration * 1.01

@@ -11,7 +11,7 @@ import pytest
 import yourdfpy
 from pybullet_utils.bullet_client import BulletClient
 
-from pbtangle.sim.assets import mounted_robot_urdf, resource_dir
+from pbtangle.sim.assets import WRIST_TRAVEL, mounted_robot_urdf, resource_dir
 
 # HARDWARE.md: joint, parent, child, lower, upper, velocity, effort
 SAWYER_JOINTS = [
@@ -190,7 +190,9 @@ def test_mounted_urdf_is_cached_by_content():
     assert mounted_robot_urdf() == first
     robot = yourdfpy.URDF.load(str(first), build_scene_graph=True, load_meshes=False)
     mount = robot.joint_map["gripper_mount"]
-    assert (mount.type, mount.parent, mount.child) == ("fixed", "right_hand", "gripper_base")
+    assert (mount.type, mount.parent, mount.child) == ("prismatic", "right_hand", "gripper_base")
     np.testing.assert_allclose(mount.origin, np.eye(4))
+    np.testing.assert_allclose(mount.axis, [0, 0, 1])  # the sprung mount gives along the tool axis only
+    assert (mount.limit.lower, mount.limit.upper) == (-WRIST_TRAVEL, 0.0)
     assert robot.base_link == "pedestal"
     assert {"left_plate", "right_plate", "tool_tip", "right_l6"} <= set(robot.link_map)
