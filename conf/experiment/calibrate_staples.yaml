@@ -5,7 +5,7 @@
 # An Optuna TPE search over the uncertain parameters, within HARDWARE.md's ranges (EST
 # where it gives none).  Each evaluation runs all four PLs with `trials` picks each and
 # returns pbtangle.calibration.staples_fit's loss; the sweep writes
-# calibration_report/calibration.md when it ends.  Cost: 4 x trials picks (~70 s each on
+# calibration_report/calibration.md when it ends.  Cost: 4 x trials picks (4-8 min each on
 # 60 g) per evaluation, n_jobs evaluations at a time.
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
 defaults:
