@@ -19,7 +19,8 @@ StepHook = Callable[[], None]
 # Split impulse undoes an overlap between rigid (maximal-coordinate) bodies by moving them
 # apart without giving them speed; Bullet uses it only for overlaps deeper than its
 # threshold (default 4 cm: in effect never, measured), otherwise the overlap is undone by
-# a velocity that stays in the body -- a wire pinned under a plate tip then flies out.
+# a velocity that stays in the body -- a wire jammed between wires then flies out.  It never
+# applies to contacts with multibodies (the plates, the containers; measured).
 BULLET_SPLIT_THRESHOLD = -0.04  # m, Bullet's default
 SPLIT_EVERY_OVERLAP = 0.0
 
