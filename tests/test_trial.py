@@ -21,7 +21,7 @@ STAPLES = StapleMaterial(pile_mass=3.0)
 RUN = RunConfig(scene=SMALL_BOX, robot=RobotConfig(name="sawyer_actobotics"), sim=SimConfig(), gripper=GripperConfig(aperture=30.0))
 
 
-LIFTING_SEEDS = (3, 5, 6, 9)  # piles whose centre pick lifts staples (most small-pile picks lift none)
+LIFTING_SEEDS = (3, 5, 6, 9)  # piles whose centre pick lifts staples (some small-pile picks lift none)
 
 
 @pytest.fixture(scope="module")
@@ -54,8 +54,14 @@ def test_pick_lifts_whole_staples_and_weighs_exactly_them(picked):
 
 
 def test_lifted_staples_are_held_by_contact_not_inside_a_plate(picked):
+    """At the reading no lifted staple sits in a plate deeper than the bound, and the squeeze is the servo's.
+
+    This is the hold only.  The plates also overlap wires they meet on the way down and
+    while closing (``max_penetration_mm``), and most small-pile picks are flagged invalid
+    for that (README "The staple descent"), so the pick as a whole need not be valid here.
+    """
     record, _, _ = picked
-    assert record.valid, record.invalid_reason
+    assert "blow-up" not in record.invalid_reason
     assert record.hold_penetration_mm <= HOLD_PENETRATION_BOUND * STAPLES.wire_thickness
     assert record.plate_force_n == pytest.approx(0.5 * RUN.gripper.squeeze_force, rel=0.2)
 
@@ -93,28 +99,40 @@ def test_only_items_beyond_the_plates_reach_and_margin_rest():
     assert out_of_reach(Items, turned, plates, margin=0.005) == [2, 3]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="since the sprung mount takes the tips to the floor, the palm (40 mm above them) comes down onto B, "
-    "which rests on A's protrusions, and B touches the hand at the reading: the scene must put B beyond the palm's reach",
-)
 def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):
-    """Strand A lies between the plates; strand B lies across it 35 mm to the side, beyond
-    the plates' width.  Only A is gripped: the plates never touch B, and at the reading
-    nothing of the robot does (the palm, coming down to 40 mm above the floor, may brush
-    it on the way).  B comes up hooked on A's protrusions, and the record counts it as
-    entangled, not between."""
-    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20"]))
+    """Strand A lies along y with its stem tip under the plates; strand B lies across A
+    65 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
+    stem lies 45 mm beyond its side, B's protrusions ~30 mm).  Only A is gripped, 25 mm
+    from its tip: the plates never touch B, and at the reading nothing of the robot
+    does (measured: nothing of it ever did; at the reading B is ~19 mm from it).  B comes
+    up hooked on A's protrusions, and the record counts it as entangled, not between.
+
+    The scene is built for that: gripped near its tip, A's long rest trails away from
+    the hand, and its protrusions (45 deg towards the tip) point back at the hand, so
+    as A comes up they lean upwards where B lies and catch it rather than let it slide
+    off A's free end (with A turned the other way round B slid off).  A droops under
+    its own weight and B hangs below it, down to ~75 mm under the plate tips: the mass
+    is read 100 mm above the pile top (``robot.lift_height=100``, the default 40 would
+    leave B within the hanging clearance of the pile top, so that it would not count as
+    lifted).  The plates are aimed at A's stem where it settled under them.
+    """
+    overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
+    run = resolve(compose_config(overrides))
     herb = build(run.material)
     with stage(run) as st:
         container, client = st.scene.container, st.world.client
         x, y, floor = container.centre[0], container.centre[1], container.floor_z
         reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
-        along_y, along_x = [-0.7071068, 0.0, 0.0, 0.7071068], [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along y, along x
-        poses = np.array([[x, y, floor + reach + 0.0005], [x, y + 0.035, floor + 3 * reach + 0.001]])
+        along_y, along_x = [-0.7071068, 0.0, 0.0, 0.7071068], [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along +y, along x
+        # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
+        poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.065, floor + 3 * reach + 0.001]])
         gripped, carried = herb.create_items(client, poses, np.array([along_y, along_x]))
         pile = Pile(st.world, container, [gripped, carried], herb.item_masses(2))
         assert pile.settle(run.sim).settled
+        # Every link frame of a strand lies on its stem (a protrusion's at its root): aim at those under the plates.
+        frames = np.array([client.getLinkState(gripped, j, computeForwardKinematics=True)[4] for j in range(client.getNumJoints(gripped))])
+        under = frames[np.abs(frames[:, 1] - y) <= 0.5 * st.robot.plates.width]
+        assert len(under) > 0
         touches = []
         stepping = st.robot.step
 
@@ -124,8 +142,9 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
 
         st.robot.step = step
         scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
+        plan = PickPlan(x=float(under[:, 0].mean()), y=y, yaw=0.0, aperture=0.020)
         record = run_pick(
-            run, st.robot, pile, PickPlan(x=x, y=y, yaw=0.0, aperture=0.020), scale, np.random.default_rng(0),
+            run, st.robot, pile, plan, scale, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
         )
         assert touches == []

@@ -7,22 +7,29 @@ instead of per contact island -- in a pile every item touches another, so the wh
 is one island that never sleeps while the plates are in it.
 
 A resting item gets zero mass (a static body: it neither moves nor costs solver work
-against other resting items) and is put to sleep.  After every step, the robot and every
-awake item that has moved more than ``wake_travel`` from where it lay wake the resting
-items they touch: those get their mass back and take part in the physics from that step
-on.  A disturbance therefore spreads through the pile exactly as far as it displaces
-things, and the set of awake items grows with it; items that have come to rest again,
-touching nothing that moves, rest again (optional, ``rest_after``), so the set also
-shrinks once the plates have passed.  Travel, not speed, is the trigger:
+against other resting items), is put to sleep, and joins Bullet's collision group of
+static bodies, which never pair with each other: Bullet would otherwise keep the contact
+pairs between resting items and visit them every step (measured: 2.4 ms a step for 600
+static, sleeping staples in a heap against 0.02 ms once they do not pair). After every
+step, the robot and every awake item that has moved more than ``wake_travel`` from where
+it lay wake the resting items they touch: those get their mass back and take part in the
+physics from that step on. A disturbance therefore spreads through the pile exactly as
+far as it displaces things, and the set of awake items grows with it; items that have
+come to rest again, touching nothing that moves, rest again (optional, ``rest_after``),
+so the set also shrinks once the plates have passed. Travel, not speed, is the trigger:
 under the grip's stiff contact settings every item of a settled pile jitters at tens of
 mm/s while going nowhere, and a speed rule wakes the whole pile (measured: 457 of 600
-staples in one pick).  Only rigid (single-body) items can rest; jointed ones stay awake.
+staples in one pick). Only rigid (single-body) items can rest; jointed ones stay awake.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pybullet_utils.bullet_client import BulletClient
+
+# Bullet's broadphase filters (btBroadphaseProxy): a body that moves is in the default
+# group and meets everything; a static one is in the static group and meets all but statics.
+DEFAULT_GROUP, STATIC_GROUP, EVERY_GROUP = 1, 2, -1
 
 
 class RestingItems:
@@ -71,6 +78,7 @@ class RestingItems:
             self.resting[body] = (info[0], list(info[2]))
             self.client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
             self.client.changeDynamics(body, -1, mass=0.0)
+            self.client.setCollisionFilterGroupMask(body, -1, STATIC_GROUP, EVERY_GROUP ^ STATIC_GROUP)
             self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_SLEEP)
             del self.rested_at[body]
             self.still_since.pop(body, None)
@@ -78,6 +86,7 @@ class RestingItems:
     def wake(self, body: int) -> None:
         mass, inertia = self.resting.pop(body)
         self.client.changeDynamics(body, -1, mass=mass, localInertiaDiagonal=inertia)
+        self.client.setCollisionFilterGroupMask(body, -1, DEFAULT_GROUP, EVERY_GROUP)
         self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_WAKE_UP)
         self.rested_at[body] = self._position(body)
         self.woken += 1
@@ -101,9 +110,19 @@ class RestingItems:
             self._rest_still(positions, touched)
 
     def _rest_still(self, positions: dict[int, np.ndarray], touched: set[int]) -> None:
+        """Rest the items that have stayed still long enough and that nothing moving touches.
+
+        A still item has stopped travelling, so it lies where it is now: it no longer
+        counts as moving, however far it came.  Otherwise displaced items at rest against
+        each other keep each other awake for good (measured: 355-370 of 600 staples stayed
+        awake through a whole lift, which then cost 5 times the descent).
+        """
         for body, position in positions.items():
             anchor, since = self.still_since.setdefault(body, (position, self.checks))
-            if np.linalg.norm(position - anchor) > 0.2 * self.wake_travel or body in touched:
+            if np.linalg.norm(position - anchor) > 0.2 * self.wake_travel:
                 self.still_since[body] = (position, self.checks)
             elif self.checks - since >= self.rest_after:
-                self.rest([body])
+                if body in touched:
+                    self.rested_at[body] = position
+                else:
+                    self.rest([body])

@@ -114,6 +114,7 @@ class Robot:
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
         self.q = np.array(cfg.neutral, dtype=float)
+        world.retimed.append(self._command_holds)
         self.reset(self.q, self.plates.max_aperture)
 
     # --- kinematics -------------------------------------------------------------------
@@ -186,11 +187,22 @@ class Robot:
         self.client.resetJointState(self.body, self.wrist, 0.0, 0.0)
         for j in self.plate_joints:
             self.client.resetJointState(self.body, j, 0.5 * aperture, 0.0)
+        self.drive_plates(0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        self._command_holds()
+
+    def _command_holds(self) -> None:
+        """(Re)issue the commands that hold a setting: the arm's pose, the sprung mount, the plates' position.
+
+        Called on every change of the time step too (``World.retimed``): a command's force
+        limit holds only at the step it was issued at.  The closing servo needs no call:
+        it commands the plates before every step.
+        """
         self._command_arm(self.q, np.zeros(7))
         self.client.setJointMotorControl2(
             self.body, self.wrist, self.client.POSITION_CONTROL, targetPosition=0.0, force=self.cfg.press_limit, maxVelocity=WRIST_RETURN_SPEED
         )
-        self.drive_plates(0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        if not self.squeezing:
+            self.drive_plates(*self.plate_drive)
 
     def move_above(self, x: float, y: float, z: float, yaw: float, aperture: float) -> None:
         """Free-space move: tool point to (x, y, z), pointing down at ``yaw``, plates set to ``aperture``.
@@ -268,6 +280,7 @@ class Robot:
     def drive_plates(self, half_aperture: float, speed: float, force: float) -> None:
         """Position command: move both plates toward ``half_aperture`` at ``speed``, with at most ``force`` each."""
         self.squeezing = False
+        self.plate_drive = (half_aperture, speed, force)
         for j in self.plate_joints:
             self.client.setJointMotorControl2(
                 self.body, j, self.client.POSITION_CONTROL, targetPosition=half_aperture, force=force, maxVelocity=speed

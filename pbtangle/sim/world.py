@@ -34,6 +34,11 @@ class World:
         self.time_step = settings.time_step
         self.sim_time = 0.0
         self.physics_wall = 0.0
+        # Called after every change of the time step.  PyBullet turns a motor's force
+        # limit into an impulse limit with the step in force when the motor is commanded,
+        # so a motor commanded at 1 ms and stepped at 1/8 ms pushes 8 times its limit
+        # (measured: a 3 N sprung mount pressed 25 N); its owner must command it again.
+        self.retimed: list[Callable[[], None]] = []
 
     def step(self, steps: int = 1, before: StepHook | None = None, after: StepHook | None = None) -> None:
         """Advance ``steps`` fixed steps, calling ``before``/``after`` around each one."""
@@ -58,6 +63,7 @@ class World:
             contactERP=settings.contact_erp,
             splitImpulsePenetrationThreshold=SPLIT_EVERY_OVERLAP if settings.split_impulse else BULLET_SPLIT_THRESHOLD,
         )
+        self._notify_retimed()
         try:
             yield
         finally:
@@ -68,6 +74,11 @@ class World:
                 contactERP=self.settings.contact_erp,
                 splitImpulsePenetrationThreshold=BULLET_SPLIT_THRESHOLD,
             )
+            self._notify_retimed()
+
+    def _notify_retimed(self) -> None:
+        for command_again in self.retimed:
+            command_again()
 
     def steps_for(self, duration: float) -> int:
         """Whole steps covering ``duration`` seconds (at least one)."""

@@ -99,10 +99,33 @@ def test_an_item_that_has_come_to_rest_rests_again_unless_a_mover_touches_it(wor
     assert resting.awake == [held]
 
 
-def test_the_most_awake_count_ignores_the_items_rested_before_the_first_check(world):
-    bodies = staples_at(world, (0.0, 0.0, 0.3), (0.05, 0.0, 0.3), (0.1, 0.0, 0.3))
-    resting = RestingItems(world.client, bodies, movers=[], wake_travel=5e-4)
-    resting.rest(bodies[1:])
+def test_items_that_came_to_rest_against_each_other_rest_again(world):
+    """Both fell 2 mm (farther than wake_travel), so both count as having moved; once
+    still they no longer do, and neither keeps the other awake."""
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    crossed = (0.5, 0.5, 0.5, 0.5)
+    z = 0.5 * STAPLES.wire_width * 1e-3 + 2e-3
+    below = staples_at(world, (0.0, 0.0, z), orientation=flat)[0]
+    above = staples_at(world, (0.0, 0.0, z + 1.5e-3), orientation=crossed)[0]
+    resting = RestingItems(world.client, [below, above], movers=[], wake_travel=5e-4, rest_after=50)
+    for _ in range(600):
+        world.step(1)
+        resting()
+    assert resting.awake == []
+    lying_on = height(world, above) - height(world, below)
+    assert lying_on == pytest.approx(STAPLES.wire_width * 1e-3, abs=5e-5)  # one on the other, not beside it
+
+def test_resting_items_do_not_pair_with_statics_until_one_wakes(world):
+    """A pile of resting items costs no contact pairs; a woken item meets the floor and its neighbours again."""
+    z = 0.5 * STAPLES.wire_width * 1e-3 + 1e-5
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    a, b = staples_at(world, (0.0, 0.0, z), (0.0, STAPLES.wire_width * 1e-3 + 1e-4, z), orientation=flat)
+    world.step(5)
+    assert world.client.getContactPoints(bodyA=a, bodyB=b) and world.client.getContactPoints(bodyA=a, bodyB=0)
+    resting = RestingItems(world.client, [a, b], movers=[], wake_travel=5e-4)
+    resting.rest([a, b])
     world.step(1)
-    resting()
-    assert resting.most_awake == 1
+    assert world.client.getContactPoints(bodyA=a) == () and world.client.getContactPoints(bodyA=b) == ()
+    resting.wake(a)
+    world.step(1)
+    assert world.client.getContactPoints(bodyA=a, bodyB=b) and world.client.getContactPoints(bodyA=a, bodyB=0)

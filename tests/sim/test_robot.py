@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import math
 
 import numpy as np
@@ -58,24 +60,35 @@ def test_vertical_move_follows_the_line(robot):
     assert np.linalg.norm(position - [0.65, 0.05, 0.82]) < 1e-3
 
 
-def test_the_sprung_mount_gives_instead_of_pressing_harder_than_the_limit():
-    """Lowered 5 mm past the top of a rigid block, the plates stop on it, bearing about the press limit, and the mount gives."""
-    with physics_client(SimConfig()) as client:
-        world = World(client, SimConfig())
+@pytest.mark.parametrize("refined", [False, True], ids=["1 ms steps", "grip substeps"])
+def test_the_sprung_mount_gives_instead_of_pressing_harder_than_the_limit(refined):
+    """Lowered 5 mm past the top of a rigid block, the plates stop on it, bearing about the press limit, and the mount gives.
+
+    At the grip's finer steps too: the mount's motor, commanded at 1 ms, is commanded
+    again when the step changes (it pressed 8 times the limit before it was).
+    """
+    sim = SimConfig()
+    with physics_client(sim) as client, contextlib.ExitStack() as grip:
+        world = World(client, sim)
         arm = Robot(world, RobotConfig(name="sawyer_actobotics", press_limit=10.0), GripperConfig())
         top = 0.80
         block = client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.05, 0.05, 0.01])
         client.createMultiBody(0, block, basePosition=[0.65, 0.0, top - 0.01])
         arm.move_above(0.65, 0.0, top + 0.003, 0.0, 0.04)
+        if refined:
+            grip.enter_context(world.refined(sim.grip_refinement))
         forces = []
         arm.move_vertical(top - 0.005, 0.05, after=lambda: forces.append(arm.plate_vertical_force()))
-        arm.step(100)
+        arm.step(world.steps_for(0.1))
         assert arm.tool_pose()[0][2] == pytest.approx(top, abs=1e-4)
         assert arm.wrist_give() == pytest.approx(0.005, abs=2e-4)
         assert arm.plate_vertical_force() == pytest.approx(10.0 + 9.81 * GRIPPER_MASS, rel=0.05)
-        assert max(forces) < 25.0  # the impact meets the gripper's 0.13 kg; the rigid arm's was 260-470 N
+        # The impact's impulse beyond the steady press is at most the gripper's momentum (0.13 kg
+        # at 5 cm/s): the arm's inertia never hits the block (rigidly mounted, 260-470 N in a 1 ms step).
+        steady = 10.0 + 9.81 * GRIPPER_MASS
+        assert (max(forces) - steady) * world.time_step < GRIPPER_MASS * 0.05
         arm.move_vertical(top + 0.01, 0.2)
-        arm.step(100)
+        arm.step(world.steps_for(0.1))
         assert arm.wrist_give() == pytest.approx(0.0, abs=1e-5)
         assert arm.tool_pose()[0][2] == pytest.approx(top + 0.01, abs=2e-4)
 
