@@ -88,6 +88,7 @@ class SimConfig:
     wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
     wake_check_time: float = 5e-4  # s between checks of the wake rule
     rest_after: float | None = 0.02  # s still, touching nothing that moves, before an awake item rests again; null: never
+    wake_force: float | None = 0.02  # N: a resting item pressed harder than this (~25 staple weights) wakes; null: only travel wakes
 
     def __post_init__(self) -> None:
         require(0.0 < self.time_step <= 0.01, "sim.time_step", f"{self.time_step} s must be in (0, 0.01]")
@@ -100,6 +101,7 @@ class SimConfig:
         require(self.wake_travel > 0.0, "sim.wake_travel", "must be positive")
         require(self.wake_check_time > 0.0, "sim.wake_check_time", "must be positive")
         require(self.rest_after is None or self.rest_after > 0.0, "sim.rest_after", "must be positive, or null")
+        require(self.wake_force is None or self.wake_force > 0.0, "sim.wake_force", "must be positive, or null")
 
     @property
     def grip_refinement(self) -> Refinement:

@@ -14,3 +14,4 @@ rest_margin: 5.0                 # mm: items this far beyond the plates' reach r
 wake_travel: 0.5                 # mm: an item moved this far from where it lay wakes the resting items it touches
 wake_check_time: 0.0005          # s between checks (a lifted item moves 0.1 mm in it); every substep costs ~25 % more wall
 rest_after: 0.02                 # s: an awake item still this long (within 0.1 mm), touching nothing moving, rests again
+wake_force: 0.02                 # N: a resting item pressed harder than this wakes (~25 times a staple's weight); pushed, it cannot travel

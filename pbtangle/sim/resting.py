@@ -43,17 +43,22 @@ class RestingItems:
         wake_travel: float,
         every: int = 1,
         rest_after: int | None = None,
+        wake_force: float | None = None,
     ):
         """``movers`` (the robot) always count as moving; the rules run after every ``every``-th step.
 
         With ``rest_after``, an awake item that has stayed within a fifth of ``wake_travel``
         of one place for that many checks, touching nothing that moves, rests again.
+        With ``wake_force``, a resting item pressed harder than that at any contact wakes
+        too: an item pushed against resting ones cannot travel, so travel alone would
+        leave them a wall (measured: closing plates stalled 2 mm into a 60 g pile).
         """
         self.client = client
         self.movers = list(movers)
         self.wake_travel = wake_travel
         self.every = every
         self.rest_after = rest_after
+        self.wake_force = wake_force
         self.calls = 0
         self.checks = 0
         self.resting: dict[int, tuple[float, list[float]]] = {}  # body -> mass and inertia to give back
@@ -105,6 +110,12 @@ class RestingItems:
                 touched.add(contact[2])
                 if contact[2] in self.resting:
                     self.wake(contact[2])
+        if self.wake_force is not None:
+            for contact in self.client.getContactPoints():
+                if contact[9] > self.wake_force:
+                    for body in (contact[1], contact[2]):
+                        if body in self.resting:
+                            self.wake(body)
         self.most_awake = max(self.most_awake, len(self.rested_at))
         if self.rest_after is not None:
             self._rest_still(positions, touched)

@@ -129,3 +129,22 @@ def test_resting_items_do_not_pair_with_statics_until_one_wakes(world):
     resting.wake(a)
     world.step(1)
     assert world.client.getContactPoints(bodyA=a, bodyB=b) and world.client.getContactPoints(bodyA=a, bodyB=0)
+
+
+@pytest.mark.parametrize("wake_force", [None, 0.02])
+def test_an_item_pressed_onto_a_resting_one_wakes_it_by_force(world, wake_force):
+    """Pressed down at 0.1 N onto a resting staple, an item cannot travel far enough to
+    wake it; the press wakes it, so resting items never make a wall."""
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    crossed = (0.5, 0.5, 0.5, 0.5)
+    z = 0.5 * STAPLES.wire_width * 1e-3 + 1e-5
+    below = staples_at(world, (0.0, 0.0, z), orientation=flat)[0]
+    above = staples_at(world, (0.0, 0.0, z + STAPLES.wire_width * 1e-3 + 1e-5), orientation=crossed)[0]
+    world.step(200)
+    resting = RestingItems(world.client, [below, above], movers=[], wake_travel=5e-4, wake_force=wake_force)
+    resting.rest([below])
+    for _ in range(200):
+        world.client.applyExternalForce(above, -1, [0.0, 0.0, -0.1], world.client.getBasePositionAndOrientation(above)[0], world.client.WORLD_FRAME)
+        world.step(1)
+        resting()
+    assert (below in resting.awake) == (wake_force is not None)
