@@ -42,7 +42,7 @@ class Lifted:
 
 # The timing columns: the same config and seed give the same rows except in these (the
 # wall and physics times depend on the machine; sim_s is listed with them as a timing).
-TIMING_COLUMNS = ("wall_s", "sim_s", "physics_s", "trial_wall_s", "trial_physics_s")
+TIMING_COLUMNS = ("wall_s", "sim_s", "physics_s", "lower_wall_s", "close_wall_s", "lift_wall_s", "trial_wall_s", "trial_physics_s")
 
 
 @dataclass
@@ -85,6 +85,9 @@ class TrialRecord:
     wall_s: float  # the pick, from above the pile to the reading
     sim_s: float
     physics_s: float
+    lower_wall_s: float  # of wall_s: the descent into the pile (and the spread, if any)
+    close_wall_s: float  # the close
+    lift_wall_s: float  # the lift, the hold and the reading
     trial_wall_s: float = float("nan")  # the whole trial: rebuild, re-pack, look, plan, pick, measure
     trial_physics_s: float = float("nan")  # of it, inside physics steps
 
@@ -205,19 +208,23 @@ def run_pick(
         resting()
 
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
+    phases = [time.perf_counter()]
     with world.refined(cfg.sim.grip_refinement):
         robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after)
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
             robot.open_to(plan.spread_width, after=after)
         engaged = len(between_plates(robot, pile.bodies))
+        phases.append(time.perf_counter())
         robot.close(pile.bodies, after=after)
         wrist_give = robot.wrist_give()
         final_aperture = robot.aperture()
+        phases.append(time.perf_counter())
         robot.move_vertical(pile_top + cfg.robot.lift_height * MM, cfg.robot.lift_speed, after=after)
         robot.step(world.steps_for(cfg.robot.hold_time), after=after)
         lifted = lifted_items(robot, pile, pile_top)
         force = float(np.mean(robot.plate_normal_force()))  # inside: the engine reports impulse / current step
+    phases.append(time.perf_counter())
     index = {b: i for i, b in enumerate(pile.bodies)}
     true_mass = float(sum(pile.masses[index[b]] for b in lifted.bodies))
     speeds = pile.speeds()
@@ -266,6 +273,9 @@ def run_pick(
         wall_s=time.perf_counter() - wall_start,
         sim_s=world.sim_time - sim_start,
         physics_s=world.physics_wall - physics_start,
+        lower_wall_s=phases[1] - phases[0],
+        close_wall_s=phases[2] - phases[1],
+        lift_wall_s=phases[3] - phases[2],
         **plan_row,
     )
 
