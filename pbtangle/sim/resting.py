@@ -54,6 +54,8 @@ class RestingItems:
         leave them a wall (measured: closing plates stalled 2 mm into a 60 g pile).
         """
         self.client = client
+        self._pose = client.getBasePositionAndOrientation  # bound once: each BulletClient lookup builds a partial
+        self._contacts = client.getContactPoints
         self.movers = list(movers)
         self.wake_travel = wake_travel
         self.every = every
@@ -72,7 +74,7 @@ class RestingItems:
         return list(self.rested_at)
 
     def _position(self, body: int) -> np.ndarray:
-        return np.array(self.client.getBasePositionAndOrientation(body)[0])
+        return np.array(self._pose(body)[0])
 
     def rest(self, bodies) -> None:
         """Hold ``bodies`` (rigid items of this pile) still until they are touched."""
@@ -102,25 +104,27 @@ class RestingItems:
         if self.calls % self.every or not (self.resting or self.rest_after is not None):
             return
         self.checks += 1
-        positions = {b: self._position(b) for b in self.rested_at}
-        moving = [b for b, p in positions.items() if np.linalg.norm(p - self.rested_at[b]) > self.wake_travel]
+        bodies = list(self.rested_at)
+        now = np.array([self._pose(b)[0] for b in bodies]).reshape(-1, 3)
+        lay = np.array([self.rested_at[b] for b in bodies]).reshape(-1, 3)
+        moving = [b for b, far in zip(bodies, np.linalg.norm(now - lay, axis=1) > self.wake_travel) if far]
         touched = set()
         for body in moving + self.movers:
-            for contact in self.client.getContactPoints(bodyA=body):
+            for contact in self._contacts(bodyA=body):
                 touched.add(contact[2])
                 if contact[2] in self.resting:
                     self.wake(contact[2])
         if self.wake_force is not None:
-            for contact in self.client.getContactPoints():
+            for contact in self._contacts():
                 if contact[9] > self.wake_force:
                     for body in (contact[1], contact[2]):
                         if body in self.resting:
                             self.wake(body)
         self.most_awake = max(self.most_awake, len(self.rested_at))
         if self.rest_after is not None:
-            self._rest_still(positions, touched)
+            self._rest_still(bodies, now, touched)
 
-    def _rest_still(self, positions: dict[int, np.ndarray], touched: set[int]) -> None:
+    def _rest_still(self, bodies: list[int], now: np.ndarray, touched: set[int]) -> None:
         """Rest the items that have stayed still long enough and that nothing moving touches.
 
         A still item has stopped travelling, so it lies where it is now: it no longer
@@ -128,11 +132,12 @@ class RestingItems:
         each other keep each other awake for good (measured: 355-370 of 600 staples stayed
         awake through a whole lift, which then cost 5 times the descent).
         """
-        for body, position in positions.items():
-            anchor, since = self.still_since.setdefault(body, (position, self.checks))
-            if np.linalg.norm(position - anchor) > 0.2 * self.wake_travel:
+        anchors = np.array([self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)]).reshape(-1, 3)
+        shifted = np.linalg.norm(now - anchors, axis=1) > 0.2 * self.wake_travel
+        for body, position, moved in zip(bodies, now, shifted):
+            if moved:
                 self.still_since[body] = (position, self.checks)
-            elif self.checks - since >= self.rest_after:
+            elif self.checks - self.still_since[body][1] >= self.rest_after:
                 if body in touched:
                     self.rested_at[body] = position
                 else:
