@@ -187,8 +187,9 @@ class Robot:
         self.client.resetJointState(self.body, self.wrist, 0.0, 0.0)
         for j in self.plate_joints:
             self.client.resetJointState(self.body, j, 0.5 * aperture, 0.0)
-        self.drive_plates(0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
-        self._command_holds()
+        self.squeezing = False
+        self.plate_drive = (0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        self._command_holds()  # commands the plates once (it used to be twice)
 
     def _command_holds(self) -> None:
         """(Re)issue the commands that hold a setting: the arm's pose, the sprung mount, the plates' position.
