@@ -128,6 +128,7 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.065, floor + 3 * reach + 0.001]])
         gripped, carried = herb.create_items(client, poses, np.array([along_y, along_x]))
         pile = Pile(st.world, container, [gripped, carried], herb.item_masses(2))
+        pile.follow_retiming(herb)
         assert pile.settle(run.sim).settled
         # Every link frame of a strand lies on its stem (a protrusion's at its root): aim at those under the plates.
         frames = np.array([client.getLinkState(gripped, j, computeForwardKinematics=True)[4] for j in range(client.getNumJoints(gripped))])

@@ -420,10 +420,8 @@ class HerbMaterial:
     def _create_strand(self, client: BulletClient, strand: Strand, position, orientation, shapes: dict) -> int:
         parts = self.parts(strand)
         density = strand.mass / sum(p.volume for p in parts)
-        base, links = parts[0], parts[1:]
-        leaves = [p for p in links if p.shape != "stem"] if self.soft_leaves else []
-        if leaves:
-            links = links[: len(links) - len(leaves)]  # the protrusions come last: the stem links keep their indices
+        base, links = parts[0], self._rigid_links(parts)
+        leaves = [p for p in parts[1:] if p.shape != "stem"] if self.soft_leaves else []
         base_shape, base_visual = self._shape(client, base, shapes)
         link_shapes = [self._shape(client, p, shapes) for p in links]
         body = client.createMultiBody(
@@ -450,6 +448,18 @@ class HerbMaterial:
         for link in range(-1, len(links)):
             client.changeDynamics(body, link, lateralFriction=item_surface(self.friction))
         # Every joint starts with a default velocity motor: replace it by the stiffness motor.
+        self._command_stiffness(client, body, links)
+        soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])
+        return body
+
+    def _rigid_links(self, parts: list[Link]) -> list[Link]:
+        """The multibody links among a strand's ``parts``: all but the base, and but the leaves when they are soft.
+
+        The protrusions come last, so without them the stem links keep their indices.
+        """
+        return [p for p in parts[1:] if p.shape == "stem"] if self.soft_leaves else parts[1:]
+
+    def _command_stiffness(self, client: BulletClient, body: int, links: list[Link]) -> None:
         client.setJointMotorControlArray(
             body,
             list(range(len(links))),
@@ -459,8 +469,17 @@ class HerbMaterial:
             positionGains=[self.joint_spring_back] * len(links),
             velocityGains=[self.joint_damping] * len(links),
         )
-        soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])
-        return body
+
+    def command_joints(self, client: BulletClient, bodies: list[int]) -> None:
+        """Command every strand's stiffness motors again, after a change of the time step.
+
+        PyBullet keeps a motor's force limit as an impulse at the step in force when it
+        is commanded: a strand made at 1 ms and gripped at 1/8 ms steps bent only under
+        8 times its moment limit (measured on one joint: 0.24 N m held for 0.03).
+        """
+        for body in bodies:
+            index = int(client.getUserData(client.getUserDataId(body, STRAND_KEY)))
+            self._command_stiffness(client, body, self._rigid_links(self.parts(self.strand(index))))
 
     def _create_leaf(self, client: BulletClient, body: int, leaf: Link, density: float, stem_links: int) -> int:
         """A cloth patch where the blade ``leaf`` would be, its root row anchored to the stem link it grows from."""

@@ -121,6 +121,10 @@ class Pile:
             self.client.setGravity(0.0, 0.0, sim_gravity)
         return self.settle(sim)
 
+    def follow_retiming(self, material) -> None:
+        """Have ``material`` command its items' joint motors again whenever the world's step changes (``World.retimed``)."""
+        self.world.retimed.append(lambda: material.command_joints(self.client, self.bodies))
+
     def snapshot(self) -> PileSnapshot:
         """The pile's full state (bases and, for multibody items, their joints), to rebuild it in a fresh world."""
         poses = [self.client.getBasePositionAndOrientation(b) for b in self.bodies]
@@ -152,7 +156,9 @@ class Pile:
             client.resetBaseVelocity(body, v.tolist(), w.tolist())
             for joint, index in enumerate(range(starts[k], starts[k + 1])):
                 client.resetJointState(body, joint, snapshot.joint_positions[index], snapshot.joint_velocities[index])
-        return cls(world, container, bodies, snapshot.masses.copy())
+        pile = cls(world, container, bodies, snapshot.masses.copy())
+        pile.follow_retiming(material)
+        return pile
 
 
 @dataclass(frozen=True)
@@ -320,6 +326,7 @@ def pour(world: World, container: Container, material, sim: SimConfig, rng: np.r
     if slots is not None and len(slots.offsets) < len(grid):
         slots = None  # the grid holds more of them (a short item in a large box)
     pile = Pile(world, container, [], material.item_masses(total))
+    pile.follow_retiming(material)
     jitter = 0.25 * POUR_GAP
     while len(pile.bodies) < total:
         if slots is None:

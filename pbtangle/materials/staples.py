@@ -153,6 +153,9 @@ class StapleMaterial:
             )
         return bodies
 
+    def command_joints(self, client: BulletClient, bodies: list[int]) -> None:
+        """Nothing to command again after a change of the time step: a staple is one rigid body."""
+
     def item_masses(self, count: int) -> np.ndarray:
         """kg of each of ``count`` items (all staples are identical)."""
         return np.full(count, self.item_mass)

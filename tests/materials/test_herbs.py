@@ -9,7 +9,7 @@ import pytest
 
 from pbtangle.config import ConfigError, SceneConfig, SimConfig, build, resolve
 from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
-from pbtangle.materials.pile import body_speed, pour
+from pbtangle.materials.pile import Pile, body_speed, pour
 from pbtangle.sim import soft
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.scene import build_scene
@@ -116,6 +116,36 @@ def test_bent_joints_spring_back_to_the_rest_shape(material):
         for _ in range(300):
             client.stepSimulation()
         assert abs(client.getJointState(body, 1)[0]) < 0.01
+
+
+def test_a_strand_bends_alike_at_the_grip_s_finer_steps(material):
+    """A strand's joints give under the same moment at 1 ms and at the grip's 1/8 ms steps.
+
+    Held level at its middle under 3 g, each half of the stem droops where the moment
+    beats its joints' limit.  Without commanding the joints again at the finer step their
+    limit would be 8 times higher (``Pile.follow_retiming``) and the stem would spring back straight.
+    """
+    herb = material("plastic_herb_bare")
+    sim = dataclasses.replace(SIM, time_step=0.001)
+    with physics_client(sim) as client:
+        world = World(client, sim)
+        level = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
+        (body,) = herb.create_items(client, np.array([[0.0, 0.0, 0.5]]), np.array([level]))
+        client.createConstraint(body, -1, -1, -1, client.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0.0, 0.0, 0.5], level)
+        Pile(world, None, [body], herb.item_masses(1)).follow_retiming(herb)
+        client.setGravity(0, 0, -3 * 9.81)
+        joints = range(client.getNumJoints(body))
+
+        def droop() -> float:
+            return float(np.sum(np.abs([state[0] for state in client.getJointStates(body, joints)])))
+
+        world.step(world.steps_for(1.0))
+        coarse = droop()
+        with world.refined(sim.grip_refinement):
+            world.step(world.steps_for(0.5))
+            fine = droop()
+    assert coarse > 0.2  # rad: the test bends the stem (measured 0.51)
+    assert fine == pytest.approx(coarse, rel=0.2)  # measured 0.47 (0.002 when not commanded again)
 
 
 def test_stem_links_of_one_strand_that_are_not_neighbours_collide(material):
