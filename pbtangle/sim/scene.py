@@ -179,22 +179,21 @@ def reform_geometry(cfg: SceneConfig) -> tuple[np.ndarray, Container]:
 
     The hinge is the box's lower -y edge, axis +x; turning it by +angle swings the
     mouth over towards -y.  It stands where, turned by ``reform_tip_angle``, the
-    box's lowest point is ``reform_clearance`` above the area and the contents land
-    about the area's centre.  They slide out over the lip (the mouth's lowest edge)
-    and land about as far beyond the mouth's centre as the lip is before it (measured
-    for 30 g of plastic_herb from the E1 box: aiming the mouth's centre at the area's
-    put the pile's centre 43 mm beyond it, against a predicted 49 mm), so that point,
-    2 x mouth centre - lip, is aimed at the area's centre.
+    box's lowest point is ``reform_clearance`` above the area and the mouth's centre
+    is above the area's centre: the contents drop out below the mouth, so the pile
+    forms about the area's centre, where fixed-point picking aims (SPEC 4.1: the
+    centre of the pile).  Measured for 30 g of plastic_herb from the E1 box: aiming
+    instead the point 2 x mouth centre - lip (151 mm from the hinge) at the area's
+    centre put the pile's centre 56 mm off it, 6 mm from below the mouth's centre.
     """
     inner, wall = np.array(cfg.reform_box) * MM, cfg.box_wall * MM
     outer = inner + 2 * wall * np.array([1.0, 1.0, 0.5])
     angle = np.radians(cfg.reform_tip_angle)
     corners = np.array([[x, y, z] for x in (-outer[0] / 2, outer[0] / 2) for y in (0.0, outer[1]) for z in (0.0, outer[2])])
     lowest = min(_rotate_x(corners, a)[:, 2].min() for a in np.linspace(0.0, angle, 46))
-    mouth, lip = _rotate_x(np.array([[0.0, outer[1] / 2, outer[2]], [0.0, 0.0, outer[2]]]), angle)
-    landing = 2 * mouth[1] - lip[1]
+    mouth = _rotate_x(np.array([[0.0, outer[1] / 2, outer[2]]]), angle)[0]
     area_z = cfg.table_height + cfg.area_board * MM
-    hinge = np.array([cfg.centre_x, cfg.centre_y - landing, area_z + cfg.reform_clearance * MM - lowest])
+    hinge = np.array([cfg.centre_x, cfg.centre_y - mouth[1], area_z + cfg.reform_clearance * MM - lowest])
     floor_z = hinge[2] + wall
     centre = np.array([hinge[0], hinge[1] + wall + inner[1] / 2, floor_z])
     return hinge, Container(centre=centre, inner=inner, floor_z=floor_z)
