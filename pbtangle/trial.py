@@ -199,7 +199,10 @@ def run_pick(
     every = max(1, round(cfg.sim.wake_check_time / grip_step))
     keep_awake = cfg.sim.rest_margin is None or cfg.sim.rest_after is None
     rest_after = None if keep_awake else max(1, round(cfg.sim.rest_after / cfg.sim.wake_check_time))
-    resting = RestingItems(robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every, rest_after, cfg.sim.wake_force)
+    resting = RestingItems(
+        robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every,
+        rest_after=rest_after, rest_below=pile_top, wake_force=cfg.sim.wake_force,
+    )
     if cfg.sim.rest_margin is not None:
         resting.rest(out_of_reach(pile, plan, robot.plates, cfg.sim.rest_margin * MM))
 

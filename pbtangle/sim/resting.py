@@ -43,12 +43,14 @@ class RestingItems:
         wake_travel: float,
         every: int = 1,
         rest_after: int | None = None,
+        rest_below: float = np.inf,
         wake_force: float | None = None,
     ):
         """``movers`` (the robot) always count as moving; the rules run after every ``every``-th step.
 
         With ``rest_after``, an awake item that has stayed within a fifth of ``wake_travel``
-        of one place for that many checks, touching nothing that moves, rests again.
+        of one place for that many checks, touching nothing that moves and lying below
+        ``rest_below`` (m, the pile's top), rests again.
         With ``wake_force``, a resting item pressed harder than that at any contact wakes
         too: an item pushed against resting ones cannot travel, so travel alone would
         leave them a wall (measured: closing plates stalled 2 mm into a 60 g pile).
@@ -60,6 +62,7 @@ class RestingItems:
         self.wake_travel = wake_travel
         self.every = every
         self.rest_after = rest_after
+        self.rest_below = rest_below
         self.wake_force = wake_force
         self.calls = 0
         self.checks = 0
@@ -125,12 +128,15 @@ class RestingItems:
             self._rest_still(bodies, now, touched)
 
     def _rest_still(self, bodies: list[int], now: np.ndarray, touched: set[int]) -> None:
-        """Rest the items that have stayed still long enough and that nothing moving touches.
+        """Rest the items that have stayed still long enough, that nothing moving touches, and that lie in the pile.
 
         A still item has stopped travelling, so it lies where it is now: it no longer
         counts as moving, however far it came.  Otherwise displaced items at rest against
         each other keep each other awake for good (measured: 355-370 of 600 staples stayed
-        awake through a whole lift, which then cost 5 times the descent).
+        awake through a whole lift, which then cost 5 times the descent).  Only an item
+        below ``rest_below`` (the pile's top) rests again: one that hangs still from what
+        the plates hold must stay free to drop (until this version it froze in mid-air
+        during the hold before the reading).
         """
         anchors = np.array([self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)]).reshape(-1, 3)
         shifted = np.linalg.norm(now - anchors, axis=1) > 0.2 * self.wake_travel
@@ -138,7 +144,7 @@ class RestingItems:
             if moved:
                 self.still_since[body] = (position, self.checks)
             elif self.checks - self.still_since[body][1] >= self.rest_after:
-                if body in touched:
+                if body in touched or position[2] > self.rest_below:
                     self.rested_at[body] = position
                 else:
                     self.rest([body])

@@ -118,34 +118,37 @@ def test_bent_joints_spring_back_to_the_rest_shape(material):
         assert abs(client.getJointState(body, 1)[0]) < 0.01
 
 
-def test_a_strand_bends_alike_at_the_grip_s_finer_steps(material):
-    """A strand's joints give under the same moment at 1 ms and at the grip's 1/8 ms steps.
+def test_a_strand_s_joints_give_at_their_limit_at_the_grip_s_finer_steps_too(material):
+    """Held level at its middle under 3 g, the stem's joints give at their moment limit, at 1 ms and at 1/8 ms.
 
-    Held level at its middle under 3 g, each half of the stem droops where the moment
-    beats its joints' limit.  Without commanding the joints again at the finer step their
-    limit would be 8 times higher (``Pile.follow_retiming``) and the stem would spring back straight.
+    PyBullet fixes a motor's force limit as an impulse at the step it was commanded at;
+    without commanding the joints again at the finer step (``Pile.follow_retiming``) they
+    would hold 8 times their limit there.
     """
     herb = material("plastic_herb_bare")
-    sim = dataclasses.replace(SIM, time_step=0.001)
-    with physics_client(sim) as client:
-        world = World(client, sim)
+    with physics_client(SIM) as client:
+        world = World(client, SIM)
         level = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
         (body,) = herb.create_items(client, np.array([[0.0, 0.0, 0.5]]), np.array([level]))
-        client.createConstraint(body, -1, -1, -1, client.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0.0, 0.0, 0.5], level)
+        client.createConstraint(body, -1, -1, -1, client.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0.0, 0.0, 0.5], childFrameOrientation=level)
         Pile(world, None, [body], herb.item_masses(1)).follow_retiming(herb)
         client.setGravity(0, 0, -3 * 9.81)
+        limits = np.array([part.stiffness for part in herb.parts(herb.strand(0))[1:]])
         joints = range(client.getNumJoints(body))
 
-        def droop() -> float:
-            return float(np.sum(np.abs([state[0] for state in client.getJointStates(body, joints)])))
+        def share_of_limit(steps: int) -> float:
+            """The largest torque any joint's motor applied over ``steps`` steps, as a share of its limit."""
+            worst = 0.0
+            for _ in range(steps):
+                world.step()
+                worst = max(worst, float(np.max(np.abs([state[3] for state in client.getJointStates(body, joints)]) / limits)))
+            return worst
 
-        world.step(world.steps_for(1.0))
-        coarse = droop()
-        with world.refined(sim.grip_refinement):
-            world.step(world.steps_for(0.5))
-            fine = droop()
-    assert coarse > 0.2  # rad: the test bends the stem (measured 0.51)
-    assert fine == pytest.approx(coarse, rel=0.2)  # measured 0.47 (0.002 when not commanded again)
+        coarse = share_of_limit(world.steps_for(0.3))
+        with world.refined(SIM.grip_refinement):
+            fine = share_of_limit(world.steps_for(0.3))
+    assert coarse == pytest.approx(1.0, abs=0.01)  # the load reaches the limit
+    assert fine == pytest.approx(1.0, abs=0.01)  # and no more (8.0 when not commanded again)
 
 
 def test_stem_links_of_one_strand_that_are_not_neighbours_collide(material):

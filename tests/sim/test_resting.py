@@ -148,3 +148,29 @@ def test_an_item_pressed_onto_a_resting_one_wakes_it_by_force(world, wake_force)
         world.step(1)
         resting()
     assert (below in resting.awake) == (wake_force is not None)
+
+
+@pytest.mark.parametrize("rest_below", [0.2, 0.4])
+def test_only_items_below_the_pile_top_rest_again(world, rest_below):
+    """Above the pile's top, still items stay awake: a staple that hangs still from
+    staples the plates hold, during the hold before the reading, stays free to drop.
+    (Weightless here, the two are still, pressed against each other in mid-air.)"""
+    client = world.client
+    client.setGravity(0.0, 0.0, 0.0)
+    flat = (np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4))
+    crossed = (0.5, 0.5, 0.5, 0.5)
+    z = 0.3
+    a = staples_at(world, (0.0, 0.0, z), orientation=flat)[0]
+    b = staples_at(world, (0.0, 0.0, z + STAPLES.wire_width * 1e-3), orientation=crossed)[0]
+
+    def press() -> None:  # b pressed onto a, a onto b: in contact, and still
+        for body, sign in ((a, 1.0), (b, -1.0)):
+            client.applyExternalForce(body, -1, [0.0, 0.0, sign * 1e-3], client.getBasePositionAndOrientation(body)[0], client.WORLD_FRAME)
+
+    resting = RestingItems(client, [a, b], movers=[], wake_travel=5e-4, rest_after=50, rest_below=rest_below)
+    world.step(10, before=press)
+    assert world.client.getContactPoints(bodyA=a, bodyB=b)
+    for _ in range(300):
+        world.step(1, before=press)
+        resting()
+    assert sorted(resting.awake) == ([] if rest_below > z else sorted([a, b]))
