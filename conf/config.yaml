@@ -12,7 +12,7 @@ defaults:
   - _self_
   - experiment: null   # a preset of conf/experiment/ overrides everything above
 
-trials: 1          # a trial on the 60 g pile: ~4-8 min (README: Cost today)
+trials: 1          # a trial on the 60 g pile: ~2-3 min, plus forming the pile once (README: Cost today)
 seed: 0
 pile_cache: runs/piles
 save_maps: false   # true: PNGs of depth, GI and entanglement maps per trial (strategies that look)
