@@ -78,7 +78,11 @@ def check_fits(material, container: Container) -> None:
 
 
 def pile_key(run: RunConfig) -> str:
-    """Name of a pile in the cache: everything that shapes it, and nothing else."""
+    """Name of a pile in the cache: everything that shapes it, and nothing else.
+
+    Numbers count by value: ``material.pile_mass=60`` and ``=60.0`` name the same pile
+    (the material config is not typed before it is built).
+    """
     shaping = {
         "format": SNAPSHOT_FORMAT,
         "material": run.material,
@@ -86,7 +90,20 @@ def pile_key(run: RunConfig) -> str:
         "sim": {k: v for k, v in asdict(run.sim).items() if k not in PICK_ONLY_SETTINGS},
         "seed": run.seed,
     }
-    return hashlib.sha256(json.dumps(shaping, sort_keys=True, default=str).encode()).hexdigest()[:16]
+    return hashlib.sha256(json.dumps(by_value(shaping), sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def by_value(value):
+    """``value`` with every int (but not bool) as a float, in nested dicts and lists."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int):
+        return float(value)
+    if isinstance(value, dict):
+        return {key: by_value(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [by_value(item) for item in value]
+    return value
 
 
 def settled_pile(run: RunConfig, material, cache: Path | None) -> tuple[PileSnapshot, float]:

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from pbtangle.config import ConfigError, resolve
-from pbtangle.experiment import job_aperture, run_trials, summary, trial_seed
+from pbtangle.experiment import job_aperture, pile_key, run_trials, summary, trial_seed
 from pbtangle.skill import make_model
 
 
@@ -23,6 +23,14 @@ def test_unpaired_trials_draw_their_own_seed_per_condition(compose_config):
     again = resolve(compose_config(["strategy=fp", "paired=false"]))
     assert trial_seed(fp, 3) != trial_seed(snp, 3)
     assert trial_seed(fp, 3) == trial_seed(again, 3)  # still reproducible
+
+
+def test_a_pile_is_named_by_what_shapes_it_and_numbers_by_value(compose_config):
+    base = pile_key(resolve(compose_config(["material.pile_mass=60"])))
+    assert pile_key(resolve(compose_config(["material.pile_mass=60.0"]))) == base
+    assert pile_key(resolve(compose_config(["material.pile_mass=60", "strategy=snp", "sim.grip_substeps=4"]))) == base
+    assert pile_key(resolve(compose_config(["material.pile_mass=61"]))) != base
+    assert pile_key(resolve(compose_config(["material.pile_mass=60", "seed=1"]))) != base
 
 
 def test_a_target_mass_takes_its_aperture_from_the_saved_model(compose_config, tmp_path):
