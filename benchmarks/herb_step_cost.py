@@ -27,7 +27,7 @@ from pbtangle.experiment import stage, trial_pile
 from pbtangle.materials.pile import Pile
 from pbtangle.sim.assets import resource_dir
 
-PICK_SIM_TIME = 3.0  # s: descent into a 30 g pile at 2 cm/s, close and lift (measured 2.5 + 0.1 + 0.6 s)
+PICK_SIM_TIME = 3.0  # s: descent into a 30 g pile at 2 cm/s, close and lift (measured 2.47 + 0.16 + 0.60 s on one pile)
 
 
 def step_cost(run, material, snapshot, settings: dict, steps: int, profile: Path | None = None) -> float:

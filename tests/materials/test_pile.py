@@ -154,7 +154,7 @@ def test_reformed_pile_lies_settled_on_the_area_clear_of_the_box(reformed):
     assert np.all(scene.container.contains(points, margin=0.002))  # every link on the area
     assert points[:, 2].min() > scene.container.floor_z - 0.002 and formation.height < 0.06
     assert np.all(points[:, 1] < scene.reform.hinge[1])  # outside the upright box's footprint: it was tipped out
-    # About the area's centre, where FP aims (measured 7 mm off; aimed as before this test, 56 mm for 30 g)
+    # About the area's centre, where FP aims (measured 7 mm off; aimed as before this test, 51 mm, and 56 mm for 30 g)
     assert np.linalg.norm(points[:, :2].mean(axis=0) - scene.container.centre[:2]) < 0.025
     assert parked < -0.1  # the emptied box is parked under the floor
     assert overlap < 0.5 * small_herb_pile().thinnest_feature
