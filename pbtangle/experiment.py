@@ -140,8 +140,18 @@ def finished_trials(path: Path) -> set[int]:
 
 
 def append_row(path: Path, row: dict) -> None:
-    """Append one finished trial and flush it to disk at once."""
+    """Append one finished trial and flush it to disk at once.
+
+    A file begun by a version of pbtangle with other columns is rewritten with both
+    versions' columns (the cells neither wrote stay empty), so a resumed run stays one table.
+    """
     new = not path.exists()
+    if not new:
+        with path.open(newline="") as handle:
+            header = next(csv.reader(handle), [])
+        if header != list(row):
+            pd.concat([pd.read_csv(path), pd.DataFrame([row])], ignore_index=True).to_csv(path, index=False)
+            return
     with path.open("a", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(row))
         if new:

@@ -66,6 +66,7 @@ class TrialRecord:
     valid: bool
     discarded: bool
     invalid_reason: str
+    pile_speed_ms: float  # fastest item of the pile when the pick began (m/s); at or above sim.settle_speed it had not settled
     max_penetration_mm: float  # deepest plate-item overlap at any step of the pick
     hold_penetration_mm: float  # deepest plate overlap of a lifted item, at the reading
     max_item_overlap_mm: float
@@ -193,6 +194,7 @@ def run_pick(
     wall_start, sim_start, physics_start = time.perf_counter(), world.sim_time, world.physics_wall
     floor = pile.container.floor_z
     pile_top = pile.top_z()
+    pile_speed = float(pile.speeds().max())
     robot.set_plate_friction(plate_surface(material.friction, material.plate_friction))
     monitor = PenetrationMonitor(robot, pile.bodies)
     grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
@@ -232,6 +234,8 @@ def run_pick(
     true_mass = float(sum(pile.masses[index[b]] for b in lifted.bodies))
     speeds = pile.speeds()
     reasons = []
+    if pile_speed >= cfg.sim.settle_speed:
+        reasons.append(f"the pile had not settled: an item moved at {pile_speed:.3f} m/s when the pick began")
     if not np.all(np.isfinite(speeds)) or speeds.max() > cfg.sim.blowup_speed:
         reasons.append(f"physics blow-up: an item moved at {np.nanmax(speeds):.1f} m/s")
     escaped = pile.escaped(ignore=lifted.bodies)
@@ -263,6 +267,7 @@ def run_pick(
         valid=not reasons,
         discarded=discard_empty and not lifted.bodies,
         invalid_reason="; ".join(reasons),
+        pile_speed_ms=pile_speed,
         max_penetration_mm=monitor.worst / MM,
         hold_penetration_mm=lifted.worst_plate_overlap / MM,
         max_item_overlap_mm=lifted.worst_item_overlap / MM,

@@ -1,12 +1,13 @@
-"""The trial loop's choices that need no physics: pairing seeds and the job's aperture."""
+"""The trial loop's choices that need no physics: pairing seeds, the job's aperture, the results file."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
 from pbtangle.config import ConfigError, resolve
-from pbtangle.experiment import job_aperture, pile_key, run_trials, summary, trial_seed
+from pbtangle.experiment import append_row, finished_trials, job_aperture, pile_key, run_trials, summary, trial_seed
 from pbtangle.skill import make_model
 
 
@@ -63,3 +64,14 @@ def test_the_job_summary_says_what_became_of_trials_not_kept():
         {"valid": [True, True, False], "discarded": [False, False, False], "picked_mass_g": [1.0, 2.0, 0.0], "max_penetration_mm": [0.07, 0.1, 0.5]}
     )
     assert summary(mixed).startswith("picked mass 1.500 +- 0.707 g over 2 kept trials (1 invalid, 0 discarded")
+
+
+def test_a_resumed_results_file_keeps_its_rows_when_the_columns_change(tmp_path):
+    results = tmp_path / "trials.csv"
+    append_row(results, {"trial": 0, "picked_mass_g": 1.5})  # an older version's columns
+    append_row(results, {"trial": 1, "picked_mass_g": 2.0, "pile_speed_ms": 0.001})
+    append_row(results, {"trial": 2, "picked_mass_g": 0.5, "pile_speed_ms": 0.002})
+    table = pd.read_csv(results)
+    assert table["trial"].tolist() == [0, 1, 2] and table["picked_mass_g"].tolist() == [1.5, 2.0, 0.5]
+    assert np.isnan(table["pile_speed_ms"][0]) and table["pile_speed_ms"][1:].tolist() == [0.001, 0.002]
+    assert finished_trials(results) == {0, 1, 2}

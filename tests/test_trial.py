@@ -30,19 +30,23 @@ def picked():
     with contextlib.ExitStack() as worlds:
         for seed in LIFTING_SEEDS:
             st = worlds.enter_context(stage(RUN))
-            centre = st.scene.container.centre
             rng = np.random.default_rng(seed)
             pile = pour(st.world, st.scene.container, STAPLES, RUN.sim, rng)
-            context = PickContext((centre[0], centre[1]), (0.04, 0.04), RUN.gripper.aperture_m, st.robot.plates.max_aperture, rng)
-            plan = FixedPoint().plan(None, context)
-            scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
-            record = run_pick(
-                RUN, st.robot, pile, plan, scale, rng, experiment="test", trial=0, seed=seed,
-                material=STAPLES, strategy_name="fp", discard_empty=True,
-            )
+            record = centre_pick(st, pile, rng, seed)
             if record.n_lifted:
                 break
         yield record, st.robot, pile
+
+
+def centre_pick(st, pile: Pile, rng: np.random.Generator, seed: int):
+    """FP at the centre of the small box, weighed by an exact scale."""
+    centre = st.scene.container.centre
+    context = PickContext((centre[0], centre[1]), (0.04, 0.04), RUN.gripper.aperture_m, st.robot.plates.max_aperture, rng)
+    scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
+    return run_pick(
+        RUN, st.robot, pile, FixedPoint().plan(None, context), scale, rng, experiment="test", trial=0, seed=seed,
+        material=STAPLES, strategy_name="fp", discard_empty=True,
+    )
 
 
 def test_pick_lifts_whole_staples_and_weighs_exactly_them(picked):
@@ -64,6 +68,22 @@ def test_lifted_staples_are_held_by_contact_not_inside_a_plate(picked):
     assert "blow-up" not in record.invalid_reason
     assert record.hold_penetration_mm <= HOLD_PENETRATION_BOUND * STAPLES.wire_thickness
     assert record.plate_force_n == pytest.approx(0.5 * RUN.gripper.squeeze_force, rel=0.2)
+
+
+def test_a_pick_from_a_settled_pile_says_so(picked):
+    record, _, _ = picked
+    assert record.pile_speed_ms < RUN.sim.settle_speed and "settled" not in record.invalid_reason
+
+
+def test_a_pick_from_a_pile_that_has_not_settled_is_invalid():
+    seed = LIFTING_SEEDS[0]
+    with stage(RUN) as st:
+        rng = np.random.default_rng(seed)
+        pile = pour(st.world, st.scene.container, STAPLES, RUN.sim, rng)
+        st.world.client.resetBaseVelocity(pile.bodies[0], [0.0, 0.0, 0.05])
+        record = centre_pick(st, pile, rng, seed)
+    assert record.pile_speed_ms == pytest.approx(0.05, rel=0.01)
+    assert not record.valid and "the pile had not settled: an item moved at 0.050 m/s" in record.invalid_reason
 
 
 def test_an_item_carried_inside_a_plate_is_caught(picked):
