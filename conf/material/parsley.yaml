@@ -26,6 +26,7 @@ joint_spring_back: 0.05      # per step, EST: as plastic_herb
 joint_damping: 0.5           # per step, EST: as plastic_herb
 friction: 0.6                # leaf on leaf (pair coefficient), HARDWARE.md EST 0.3-0.8 (moisture: towards the top)
 plate_friction: 0.5          # leaf on the aluminium plates, HARDWARE.md EST 0.3-0.8 (fresh leaf on metal)
+rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
 identical_strands: false     # natural variation (SPEC 3)
 seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
 bulk_packing: 0.06           # EST: only for the fit-in-box check

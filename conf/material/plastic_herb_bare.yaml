@@ -17,6 +17,7 @@ joint_spring_back: 0.05      # per step, EST: as plastic_herb
 joint_damping: 0.5           # per step, EST: as plastic_herb
 friction: 0.4                # strand on strand (pair coefficient), plastic-plastic, HARDWARE.md EST 0.2-0.6
 plate_friction: 0.4          # strand on the aluminium plates (EST, within the plastic range)
+rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
 identical_strands: true      # SPEC 3
 seed: 0
 bulk_packing: 0.03           # EST: only for the fit-in-box check

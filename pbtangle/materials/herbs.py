@@ -134,6 +134,7 @@ class HerbMaterial:
     joint_damping: float = 0.5  # fraction of a joint's velocity removed per step (motor velocity gain)
     friction: float = 0.4  # strand on strand
     plate_friction: float = 0.4  # strand on the aluminium plates
+    rolling_friction: float = 1e-5  # m: Bullet's rolling resistance (times the other surface's friction); 0: a round stem rolls for ever
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
     bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check
@@ -200,6 +201,7 @@ class HerbMaterial:
         require(0 < self.joint_spring_back <= 1, "material.joint_spring_back", "must be in (0, 1]")
         require(0 <= self.joint_damping <= 1, "material.joint_damping", "must be in [0, 1]")
         check_pair(self.friction, self.plate_friction)
+        require(self.rolling_friction >= 0, "material.rolling_friction", "must be >= 0 m")
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 
     # --- the strands ------------------------------------------------------------------
@@ -446,7 +448,7 @@ class HerbMaterial:
             for other in part.beside:
                 client.setCollisionFilterPair(body, body, link, other, 0)
         for link in range(-1, len(links)):
-            client.changeDynamics(body, link, lateralFriction=item_surface(self.friction))
+            client.changeDynamics(body, link, lateralFriction=item_surface(self.friction), rollingFriction=self.rolling_friction)
         # Every joint starts with a default velocity motor: replace it by the stiffness motor.
         self._command_stiffness(client, body, links)
         soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])

@@ -7,7 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pbtangle.config import ConfigError, SceneConfig, SimConfig, build, resolve
+from pbtangle.config import MM, ConfigError, SceneConfig, SimConfig, build, resolve
+from pbtangle.experiment import stage
 from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
 from pbtangle.materials.pile import Pile, body_speed, pour
 from pbtangle.sim import soft
@@ -189,6 +190,24 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
         assert np.all(np.isfinite(speeds)) and speeds.max() < SIM.blowup_speed
         links = np.array([client.getLinkState(b, j)[0] for b in pile.bodies for j in range(client.getNumJoints(b))])
         assert pile.escaped() == 0 and np.all(container.contains(links, margin=0.002))
+
+
+def test_a_bare_stem_rolling_on_the_area_comes_to_rest(compose_config):
+    """Bullet gives a round stem no rolling resistance: tipped out, bare strands rolled on and their piles never settled.
+
+    Without ``rolling_friction`` this stem still rolls at 23 mm/s after 1.25 s (measured).
+    """
+    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb_bare"]))
+    herb = build(run.material)
+    with stage(run) as st:
+        client, container = st.world.client, st.scene.container
+        along_y = [-0.7071068, 0.0, 0.0, 0.7071068]  # the stem (+z) along world y
+        start = [container.centre[0], container.centre[1] - 0.06, container.floor_z + herb.stem_radius * MM + 0.0001]
+        (body,) = herb.create_items(client, np.array([start]), np.array([along_y]))
+        spin = 40.0  # rad/s about the stem, rolling along x at 44 mm/s
+        client.resetBaseVelocity(body, [spin * herb.stem_radius * MM, 0.0, 0.0], [0.0, spin, 0.0])
+        st.world.step(st.world.steps_for(1.25))
+        assert body_speed(client, body) < run.sim.settle_speed
 
 
 # --- soft leaves (material.soft_leaves) ---------------------------------------------
