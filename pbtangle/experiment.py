@@ -142,19 +142,19 @@ def finished_trials(path: Path) -> set[int]:
 def append_row(path: Path, row: dict) -> None:
     """Append one finished trial and flush it to disk at once.
 
-    A file begun by a version of pbtangle with other columns is rewritten with both
+    A file begun by a version of pbtangle with other columns is rewritten once with both
     versions' columns (the cells neither wrote stay empty), so a resumed run stays one table.
     """
-    new = not path.exists()
-    if not new:
+    header = []
+    if path.exists():
         with path.open(newline="") as handle:
             header = next(csv.reader(handle), [])
-        if header != list(row):
-            pd.concat([pd.read_csv(path), pd.DataFrame([row])], ignore_index=True).to_csv(path, index=False)
-            return
+    if header and not set(row) <= set(header):
+        pd.concat([pd.read_csv(path), pd.DataFrame([row])], ignore_index=True).to_csv(path, index=False)
+        return
     with path.open("a", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(row))
-        if new:
+        writer = csv.DictWriter(handle, fieldnames=header or list(row))
+        if not header:
             writer.writeheader()
         writer.writerow(row)
         handle.flush()
