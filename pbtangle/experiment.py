@@ -43,7 +43,7 @@ from pbtangle.trial import TrialRecord, run_pick
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
 SNAPSHOT_FORMAT = 5  # bump when PileSnapshot or the way piles form changes (5: the re-forming box aims its mouth at the area's centre), so old caches are not read
-PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "rest_margin", "wake_travel", "wake_check_time", "rest_after")
+PICK_ONLY_SETTINGS = ("grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "rest_margin", "wake_travel", "wake_check_time", "rest_after", "wake_force")
 
 
 @dataclass
@@ -133,8 +133,11 @@ def code_version() -> str:
 
 
 def finished_trials(path: Path) -> set[int]:
-    """Trial numbers already in a results file (an interrupted run resumes after them)."""
-    if not path.exists():
+    """Trial numbers already in a results file (an interrupted run resumes after them).
+
+    A job killed before its first row leaves an empty file: it holds no trial.
+    """
+    if not path.exists() or path.stat().st_size == 0:
         return set()
     return set(pd.read_csv(path, usecols=["trial"])["trial"].astype(int))
 

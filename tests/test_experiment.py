@@ -30,6 +30,8 @@ def test_a_pile_is_named_by_what_shapes_it_and_numbers_by_value(compose_config):
     base = pile_key(resolve(compose_config(["material.pile_mass=60"])))
     assert pile_key(resolve(compose_config(["material.pile_mass=60.0"]))) == base
     assert pile_key(resolve(compose_config(["material.pile_mass=60", "strategy=snp", "sim.grip_substeps=4"]))) == base
+    resting = ["sim.rest_margin=10", "sim.wake_travel=1", "sim.wake_check_time=0.001", "sim.rest_after=0.05", "sim.wake_force=0.05"]
+    assert pile_key(resolve(compose_config(["material.pile_mass=60", *resting]))) == base  # rules of the pick only
     assert pile_key(resolve(compose_config(["material.pile_mass=61"]))) != base
     assert pile_key(resolve(compose_config(["material.pile_mass=60", "seed=1"]))) != base
 
@@ -75,3 +77,11 @@ def test_a_resumed_results_file_keeps_its_rows_when_the_columns_change(tmp_path)
     assert table["trial"].tolist() == [0, 1, 2] and table["picked_mass_g"].tolist() == [1.5, 2.0, 0.5]
     assert np.isnan(table["pile_speed_ms"][0]) and table["pile_speed_ms"][1:].tolist() == [0.001, 0.002]
     assert finished_trials(results) == {0, 1, 2}
+
+
+def test_a_results_file_left_empty_by_a_killed_job_holds_no_trial(tmp_path):
+    results = tmp_path / "trials.csv"
+    results.touch()
+    assert finished_trials(results) == set()
+    append_row(results, {"trial": 0, "picked_mass_g": 1.5})
+    assert finished_trials(results) == {0}
