@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import yourdfpy
+from pybullet import POSITION_CONTROL, VELOCITY_CONTROL, WORLD_FRAME
 from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import GripperConfig, RobotConfig
@@ -114,6 +115,12 @@ class Robot:
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
         self.q = np.array(cfg.neutral, dtype=float)
+        # Bound once: each BulletClient attribute lookup builds a partial, and these run every step.
+        self._contact_points = self.client.getContactPoints
+        self._joint_state = self.client.getJointState
+        self._link_state = self.client.getLinkState
+        self._joint_motor = self.client.setJointMotorControl2
+        self._joint_motors = self.client.setJointMotorControlArray
         world.retimed.append(self._command_holds)
         self.reset(self.q, self.plates.max_aperture)
 
@@ -225,10 +232,10 @@ class Robot:
         raise failure
 
     def _command_arm(self, q: np.ndarray, qdot: np.ndarray) -> None:
-        self.client.setJointMotorControlArray(
+        self._joint_motors(
             self.body,
             self.arm,
-            self.client.POSITION_CONTROL,
+            POSITION_CONTROL,
             targetPositions=q.tolist(),
             targetVelocities=qdot.tolist(),
             forces=self.arm_effort,
@@ -254,8 +261,9 @@ class Robot:
             path.append(self.solve_ik(np.array([start[0], start[1], h]), self.yaw, seed=path[-1]))
         path = np.array(path)
         fractions = np.linspace(0.0, 1.0, waypoints)
-        for s in travel_fractions(distance, speed, self.cfg.max_acceleration, self.world.time_step):
-            q = np.array([np.interp(s, fractions, path[:, i]) for i in range(7)])
+        travel = travel_fractions(distance, speed, self.cfg.max_acceleration, self.world.time_step)
+        trajectory = np.column_stack([np.interp(travel, fractions, path[:, i]) for i in range(7)])
+        for q in trajectory:
             self._command_arm(q, (q - self.q) / self.world.time_step)
             self.q = q
             self.step(1, after=after)
@@ -267,8 +275,12 @@ class Robot:
         return float(sum(-cp[9] * np.dot(cp[7], down) for cp in self.plate_contacts()))
 
     def contacts_by_plate(self) -> list[list]:
-        """Contact points (pybullet tuples) on each plate, left then right."""
-        return [self.client.getContactPoints(bodyA=self.body, linkIndexA=j) for j in self.plate_joints]
+        """Contact points (pybullet tuples) on each plate, left then right.
+
+        Not cached per step: the points can change between steps (resting and waking
+        items change their collision groups there); a per-step cache changed a pick (measured).
+        """
+        return [self._contact_points(bodyA=self.body, linkIndexA=j) for j in self.plate_joints]
 
     def plate_contacts(self) -> list:
         """Contact points on either plate."""
@@ -301,15 +313,15 @@ class Robot:
         speed = self.gripper.plate_speed
         _, rotation = self.tool_pose()
         for j, axis, points in zip(self.plate_joints, self.plate_axes, self.contacts_by_plate()):
-            closing_speed = -self.client.getJointState(self.body, j)[1]
+            closing_speed = -self._joint_state(self.body, j)[1]
             touching = any(cp[2] in self.held_items for cp in points)
             if touching and closing_speed < speed:
-                self.client.setJointMotorControl2(self.body, j, self.client.VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
-                where = self.client.getLinkState(self.body, j, computeForwardKinematics=True)[0]
+                self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
+                where = self._link_state(self.body, j, computeForwardKinematics=True)[0]
                 direction = -(rotation @ axis)
-                self.client.applyExternalForce(self.body, j, (force * direction).tolist(), where, self.client.WORLD_FRAME)
+                self.client.applyExternalForce(self.body, j, (force * direction).tolist(), where, WORLD_FRAME)
             else:
-                self.client.setJointMotorControl2(self.body, j, self.client.VELOCITY_CONTROL, targetVelocity=-speed, force=force)
+                self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=-speed, force=force)
 
     def step(self, steps: int, after=None) -> None:
         """Advance the world with the robot's controllers running (the servo while squeezing)."""

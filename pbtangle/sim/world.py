@@ -42,11 +42,12 @@ class World:
 
     def step(self, steps: int = 1, before: StepHook | None = None, after: StepHook | None = None) -> None:
         """Advance ``steps`` fixed steps, calling ``before``/``after`` around each one."""
+        step_simulation = self.client.stepSimulation  # bound once: each BulletClient lookup builds a partial
         for _ in range(steps):
             if before is not None:
                 before()
             start = time.perf_counter()
-            self.client.stepSimulation()
+            step_simulation()
             self.physics_wall += time.perf_counter() - start
             self.sim_time += self.time_step
             if after is not None:
