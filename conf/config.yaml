@@ -5,10 +5,10 @@ defaults:
   - run_schema
   - scene: staple_box
   - robot: sawyer_actobotics
+  - sim: default       # before material: a material may pick its own (herbs: conf/sim/herbs.yaml)
   - material: staples
   - strategy: fp
   - camera: d435i
-  - sim: default
   - _self_
   - experiment: null   # a preset of conf/experiment/ overrides everything above
 

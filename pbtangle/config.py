@@ -67,6 +67,7 @@ class Refinement:
     solver_iterations: int
     contact_erp: float
     split_impulse: bool
+    erp_ramp: float = 0.0  # s over which the contact ERP rises to ``contact_erp``; 0: at once
 
 
 @dataclass
@@ -84,6 +85,7 @@ class SimConfig:
     grip_solver_iterations: int = 100
     grip_contact_erp: float = 0.8
     grip_split_impulse: bool = True  # overlaps are undone without adding speed (no wire thrown out from under a tip)
+    grip_erp_ramp: float = 0.0  # s: the grip's contact ERP rises from the pile's rate to grip_contact_erp over this; 0: at once
     rest_margin: float | None = 5.0  # mm beyond the plates' reach where settled rigid items rest until touched; null: none rest
     wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
     wake_check_time: float = 5e-4  # s between checks of the wake rule
@@ -97,6 +99,7 @@ class SimConfig:
         require(self.settle_max_time > 0.0, "sim.settle_max_time", "must be positive")
         require(self.grip_substeps >= 1, "sim.grip_substeps", "must be at least 1")
         require(0.0 < self.grip_contact_erp <= 1.0, "sim.grip_contact_erp", "must be in (0, 1]")
+        require(self.grip_erp_ramp >= 0.0, "sim.grip_erp_ramp", "must be >= 0 s")
         require(self.rest_margin is None or self.rest_margin >= 0.0, "sim.rest_margin", "must be >= 0 mm, or null")
         require(self.wake_travel > 0.0, "sim.wake_travel", "must be positive")
         require(self.wake_check_time > 0.0, "sim.wake_check_time", "must be positive")
@@ -105,7 +108,7 @@ class SimConfig:
 
     @property
     def grip_refinement(self) -> Refinement:
-        return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp, self.grip_split_impulse)
+        return Refinement(self.grip_substeps, self.grip_solver_iterations, self.grip_contact_erp, self.grip_split_impulse, self.grip_erp_ramp)
 
 
 SCENE_KINDS = ("box", "open_area")

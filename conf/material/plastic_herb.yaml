@@ -1,6 +1,9 @@
 # Plastic herb with protrusions (SPEC 3, E1/E4-E6): many protrusions of varied length
 # branching off a central stem.  Lengths in mm, masses in g, stiffness EI in N mm^2.
 # EST: no public figure; a starting value to calibrate (SPEC 6: against E1 only).
+defaults:
+  - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: plastic_herb
 pile_mass: 30.0              # g (SPEC 5, E1/E4)

@@ -1,5 +1,8 @@
 # Plastic herb without protrusions (SPEC 3, E1): the same stem as plastic_herb.
 # Lengths in mm, masses in g, stiffness EI in N mm^2.  EST: a starting value to calibrate.
+defaults:
+  - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: plastic_herb_bare
 pile_mass: 30.0              # g (SPEC 5, E1)

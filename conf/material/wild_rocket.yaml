@@ -1,6 +1,9 @@
 # Wild rocket (SPEC 3, E6): a leaf is a midrib (the stem) with lobes (blade protrusions).
 # Natural variation: each quantity with an sd is a normal truncated at mean +- 2 sd, so a
 # HARDWARE.md range reads as mean +- 2 sd.  Lengths in mm, masses in g, EI in N mm^2.
+defaults:
+  - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: wild_rocket
 pile_mass: 60.0              # g, EST: SPEC gives none; 3x the largest target mass (20 g, E6)

@@ -39,6 +39,7 @@ class World:
         # so a motor commanded at 1 ms and stepped at 1/8 ms pushes 8 times its limit
         # (measured: a 3 N sprung mount pressed 25 N); its owner must command it again.
         self.retimed: list[Callable[[], None]] = []
+        self._erp_ramp: tuple[float, float, float, float] | None = None  # start time, duration, from, to
 
     def step(self, steps: int = 1, before: StepHook | None = None, after: StepHook | None = None) -> None:
         """Advance ``steps`` fixed steps, calling ``before``/``after`` around each one."""
@@ -50,24 +51,40 @@ class World:
             step_simulation()
             self.physics_wall += time.perf_counter() - start
             self.sim_time += self.time_step
+            if self._erp_ramp is not None:
+                self._ramp_erp()
             if after is not None:
                 after()
 
     @contextlib.contextmanager
     def refined(self, settings: Refinement) -> Iterator[None]:
-        """Finer steps, more solver iterations, stiffer contact ERP and split impulse for a while (the grip)."""
+        """Finer steps, more solver iterations, stiffer contact ERP and split impulse for a while (the grip).
+
+        With ``settings.erp_ramp``, the ERP starts where it undoes an overlap as fast per
+        second as at the coarse step, and rises geometrically to ``settings.contact_erp``.
+        A jointed item's overlap is undone at about ERP x depth / step (split impulse never
+        acts on multibodies), so switching at once kicks every resting overlap: a still
+        30 g herb pile (0.21 mm deepest) reached 3.6 m/s in 20 ms at 1/8 ms and ERP 0.8, and
+        0.16 m/s at most with the ramp over 25 ms, then 0.05 at ERP 0.8 (measured).
+        """
         coarse = self.time_step
         self.time_step = coarse / settings.substeps
+        erp = settings.contact_erp
+        if settings.erp_ramp > 0.0:
+            start = min(erp, self.settings.contact_erp / settings.substeps)
+            self._erp_ramp = (self.sim_time, settings.erp_ramp, start, erp)
+            erp = start
         self.client.setPhysicsEngineParameter(
             fixedTimeStep=self.time_step,
             numSolverIterations=settings.solver_iterations,
-            contactERP=settings.contact_erp,
+            contactERP=erp,
             splitImpulsePenetrationThreshold=SPLIT_EVERY_OVERLAP if settings.split_impulse else BULLET_SPLIT_THRESHOLD,
         )
         self._notify_retimed()
         try:
             yield
         finally:
+            self._erp_ramp = None
             self.time_step = coarse
             self.client.setPhysicsEngineParameter(
                 fixedTimeStep=coarse,
@@ -76,6 +93,13 @@ class World:
                 splitImpulsePenetrationThreshold=BULLET_SPLIT_THRESHOLD,
             )
             self._notify_retimed()
+
+    def _ramp_erp(self) -> None:
+        begun, duration, low, high = self._erp_ramp
+        progress = (self.sim_time - begun) / duration
+        if progress >= 1.0:
+            self._erp_ramp = None
+        self.client.setPhysicsEngineParameter(contactERP=high if progress >= 1.0 else low * (high / low) ** progress)
 
     def _notify_retimed(self) -> None:
         for command_again in self.retimed:

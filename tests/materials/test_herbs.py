@@ -58,6 +58,14 @@ def test_configs_build_strands_that_rest_without_touching_themselves(material, n
             assert client.getContactPoints(body, body) == ()
 
 
+@pytest.mark.parametrize("name", HERBS)
+def test_herbs_ramp_the_grip_s_erp_unless_the_command_line_says_otherwise(compose_config, name):
+    assert resolve(compose_config([f"material={name}"])).sim.grip_erp_ramp == 0.025  # conf/sim/herbs.yaml
+    assert resolve(compose_config([f"material={name}", "sim=default"])).sim.grip_erp_ramp == 0.0
+    assert resolve(compose_config([f"material={name}", "sim.grip_erp_ramp=0.01"])).sim.grip_erp_ramp == 0.01
+    assert resolve(compose_config(["material=staples"])).sim.grip_erp_ramp == 0.0
+
+
 def test_protrusions_are_present_or_absent_as_configured(material):
     leafy, bare = material("plastic_herb"), material("plastic_herb_bare")
     lengths = leafy.strand(0).protrusion_lengths

@@ -1,0 +1,12 @@
+# Herb strands are multibodies (jointed links): Bullet's split impulse never acts on their
+# contacts, so an overlap of depth d is undone at about contact_erp x d / step.  Switched at
+# once to the grip's 1/8 ms and ERP 0.8, a still 30 g pile (0.21 mm deepest overlap) kicked
+# its fastest strand to 3.6 m/s within 20 ms, and 30 g picks blew up before the plates
+# touched anything.  The ramp starts the grip's ERP at the pile's rate per second (0.2 per
+# 1 ms = 0.025 per 1/8 ms) and raises it to grip_contact_erp over 25 ms, while the plates
+# are still above the pile (the descent starts 3 mm above its top at 2 cm/s): the same
+# pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; README "Herbs").
+defaults:
+  - default
+  - _self_
+grip_erp_ramp: 0.025   # s
