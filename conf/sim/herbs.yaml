@@ -5,7 +5,7 @@
 # touched anything.  The ramp starts the grip's ERP at the pile's rate per second (0.2 per
 # 1 ms = 0.025 per 1/8 ms) and raises it to grip_contact_erp over 25 ms, while the plates
 # are still above the pile (the descent starts 3 mm above its top at 2 cm/s): the same
-# pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; README "Herbs").
+# pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; README "Status").
 defaults:
   - default
   - _self_
