@@ -20,7 +20,10 @@ from pbtangle.sim.world import World
 
 
 def load_material(name: str) -> dict:
-    return OmegaConf.to_container(OmegaConf.load(resource_dir("conf") / "material" / f"{name}.yaml"))
+    """A material config's fields, read straight from its file (its Hydra defaults list is not one)."""
+    fields = OmegaConf.to_container(OmegaConf.load(resource_dir("conf") / "material" / f"{name}.yaml"))
+    fields.pop("defaults", None)
+    return fields
 
 SCENE = SceneConfig(name="staple_box")
 SIM = SimConfig()
