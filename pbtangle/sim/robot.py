@@ -121,6 +121,7 @@ class Robot:
         self._link_state = self.client.getLinkState
         self._joint_motor = self.client.setJointMotorControl2
         self._joint_motors = self.client.setJointMotorControlArray
+        self._external_force = self.client.applyExternalForce
         world.retimed.append(self._command_holds)
         self.reset(self.q, self.plates.max_aperture)
 
@@ -319,7 +320,7 @@ class Robot:
                 self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
                 where = self._link_state(self.body, j, computeForwardKinematics=True)[0]
                 direction = -(rotation @ axis)
-                self.client.applyExternalForce(self.body, j, (force * direction).tolist(), where, WORLD_FRAME)
+                self._external_force(self.body, j, (force * direction).tolist(), where, WORLD_FRAME)
             else:
                 self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=-speed, force=force)
 
