@@ -195,6 +195,7 @@ def run_pick(
     floor = pile.container.floor_z
     pile_top = pile.top_z()
     pile_speed = float(pile.speeds().max())
+    escaped_before = pile.escaped()  # an item the forming pile lost (a strand rolled off the open area) is not the pick's doing
     robot.set_plate_friction(plate_surface(material.friction, material.plate_friction))
     monitor = PenetrationMonitor(robot, pile.bodies)
     grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
@@ -238,9 +239,11 @@ def run_pick(
         reasons.append(f"the pile had not settled: an item moved at {pile_speed:.3f} m/s when the pick began")
     if not np.all(np.isfinite(speeds)) or speeds.max() > cfg.sim.blowup_speed:
         reasons.append(f"physics blow-up: an item moved at {np.nanmax(speeds):.1f} m/s")
-    escaped = pile.escaped(ignore=lifted.bodies)
-    if escaped:
-        reasons.append(f"{escaped} item(s) left the container")
+    if escaped_before:
+        reasons.append(f"{escaped_before} item(s) had left the container before the pick, as its pile formed")
+    escaped = pile.escaped(ignore=lifted.bodies) - escaped_before
+    if escaped > 0:
+        reasons.append(f"{escaped} item(s) left the container during the pick")
     hold_bound = HOLD_PENETRATION_BOUND * material.thinnest_feature
     if lifted.worst_plate_overlap > hold_bound:
         reasons.append(f"a lifted item overlaps a plate by {lifted.worst_plate_overlap / MM:.3f} mm (> {hold_bound / MM:.3f} mm)")

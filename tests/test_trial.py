@@ -86,6 +86,20 @@ def test_a_pick_from_a_pile_that_has_not_settled_is_invalid():
     assert not record.valid and "the pile had not settled: an item moved at 0.050 m/s" in record.invalid_reason
 
 
+def test_an_item_the_pile_lost_before_the_pick_is_not_blamed_on_the_pick():
+    """A strand can roll off the open area as its pile forms; the record says when the item left."""
+    seed = LIFTING_SEEDS[0]
+    with stage(RUN) as st:
+        rng = np.random.default_rng(seed)
+        pile = pour(st.world, st.scene.container, STAPLES, RUN.sim, rng)
+        far = st.scene.container.centre + np.array([0.3, 0.0, 0.0])  # on the table, well outside the box
+        st.world.client.resetBasePositionAndOrientation(pile.bodies[0], far.tolist(), [0.0, 0.0, 0.0, 1.0])
+        record = centre_pick(st, pile, rng, seed)
+    assert not record.valid
+    assert "1 item(s) had left the container before the pick" in record.invalid_reason
+    assert "during the pick" not in record.invalid_reason
+
+
 def test_an_item_carried_inside_a_plate_is_caught(picked):
     """Push a lifted staple into a plate: the measurement must report the overlap."""
     record, robot, pile = picked
