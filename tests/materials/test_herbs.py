@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pbtangle.config import MM, ConfigError, SceneConfig, SimConfig, build, resolve
-from pbtangle.experiment import stage
+from pbtangle.experiment import one_trial, stage
 from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
 from pbtangle.materials.pile import Pile, body_speed, pour
 from pbtangle.sim import soft
@@ -59,11 +59,31 @@ def test_configs_build_strands_that_rest_without_touching_themselves(material, n
 
 
 @pytest.mark.parametrize("name", HERBS)
-def test_herbs_ramp_the_grip_s_erp_unless_the_command_line_says_otherwise(compose_config, name):
-    assert resolve(compose_config([f"material={name}"])).sim.grip_erp_ramp == 0.025  # conf/sim/herbs.yaml
-    assert resolve(compose_config([f"material={name}", "sim=default"])).sim.grip_erp_ramp == 0.0
+def test_herbs_take_their_grip_settings_unless_the_command_line_says_otherwise(compose_config, name):
+    herbs = resolve(compose_config([f"material={name}"])).sim  # conf/sim/herbs.yaml
+    assert (herbs.grip_erp_ramp, herbs.grip_solver_iterations) == (0.025, 300)
+    default = resolve(compose_config([f"material={name}", "sim=default"])).sim
+    assert (default.grip_erp_ramp, default.grip_solver_iterations) == (0.0, 100)
     assert resolve(compose_config([f"material={name}", "sim.grip_erp_ramp=0.01"])).sim.grip_erp_ramp == 0.01
-    assert resolve(compose_config(["material=staples"])).sim.grip_erp_ramp == 0.0
+    assert resolve(compose_config([f"material={name}", "sim.grip_solver_iterations=200"])).sim.grip_solver_iterations == 200
+    staples = resolve(compose_config(["material=staples"])).sim
+    assert (staples.grip_erp_ramp, staples.grip_solver_iterations) == (0.0, 100)
+
+
+def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_config, tmp_path):
+    """Trial 2 of a 2 g bare pile (seed 0): a plate tip comes down on a stem lying on the area
+    and stops on it, 2.2 mm (a stem's thickness) above the floor, pressing it with the mount's
+    3 N.  The close then drags the pinched stem along until the plates squeeze it between their
+    tips.  At the grip's former 100 solver iterations the squeezed stem shot out at 17 m/s and
+    the trial blew up (10.5 m/s at the reading, 2.9 mm into a plate, two strands off the area);
+    at 300 (conf/sim/herbs.yaml) the pick is valid, with at most 0.05 mm of overlap (measured).
+    """
+    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0"]))
+    material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
+    record = one_trial(run, material, strategy, camera, None, 2, "test", cache=tmp_path)
+    assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"
+    assert record.valid, record.invalid_reason
+    assert record.max_penetration_mm < 0.5 * material.thinnest_feature / MM
 
 
 def test_protrusions_are_present_or_absent_as_configured(material):
