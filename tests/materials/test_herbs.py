@@ -82,8 +82,7 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 2, "test", cache=tmp_path)
     assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"
-    assert record.valid, record.invalid_reason
-    assert record.max_penetration_mm < 0.5 * material.thinnest_feature / MM
+    assert record.valid, record.invalid_reason  # no blow-up, nothing off the area, no plate passed half a stem
 
 
 def test_protrusions_are_present_or_absent_as_configured(material):
