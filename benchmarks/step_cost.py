@@ -32,12 +32,10 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
-from pbtangle.config import MAX_APERTURE_MM, build, register, resolve
+from pbtangle.config import MAX_APERTURE_MM, MM, build, register, resolve
 from pbtangle.experiment import settled_pile, stage, trial_pile
 from pbtangle.materials.pile import Pile
 from pbtangle.sim.assets import resource_dir
-
-MM = 1e-3
 
 
 def step_cost(run, material, snapshot, settings: dict, steps: int, profile: Path | None = None) -> float:
