@@ -6,7 +6,7 @@
 # 1 ms = 0.025 per 1/8 ms) and raises it to grip_contact_erp over 25 ms, while the plates
 # are still above the pile (the descent starts 3 mm above its top at 2 cm/s): the same
 # pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; README "Status").
-# A light link pinched between a plate and the floor under the mount's 3 N (some 6,000 times
+# A light link pinched between a plate and the floor under the mount's 3 N (some 5,000 times
 # its weight) is more than 100 solver iterations can hold: on a 2 g bare pile a stem that a
 # plate tip stopped on was dragged by the close at up to 1.7 m/s, squeezed between the two
 # tips and shot out at 17 m/s, and a 3 g plastic pick passed 1.2 mm into a plate.  At 300 both
