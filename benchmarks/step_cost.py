@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import contextlib
 import json
 import statistics
 import tempfile
@@ -32,29 +33,28 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
-from pbtangle.config import MAX_APERTURE_MM, MM, build, register, resolve
+from pbtangle.config import MAX_APERTURE_MM, MM, Refinement, build, register, resolve
 from pbtangle.experiment import settled_pile, stage, trial_pile
 from pbtangle.materials.pile import Pile
 from pbtangle.sim.assets import resource_dir
 
 
-def step_cost(run, material, snapshot, settings: dict, steps: int, profile: Path | None = None) -> float:
-    """Wall ms per step of the pile (None: the robot alone) rebuilt in a fresh world and stepped with ``settings``."""
+def step_cost(run, material, snapshot, refinement: Refinement | None, steps: int, profile: Path | None = None) -> float:
+    """Wall ms per step of the pile (None: the robot alone) rebuilt in a fresh world, at the pile's
+    settings or, with ``refinement``, inside ``World.refined`` exactly as a pick's grip runs."""
     with stage(run, material.deformable) as st:
-        client = st.world.client
+        client, world = st.world.client, st.world
         if snapshot is not None:
-            pile = Pile.rebuild(st.world, st.scene.container, material, snapshot)
+            pile = Pile.rebuild(world, st.scene.container, material, snapshot)
             material.command_joints(client, pile.bodies)
-        client.setPhysicsEngineParameter(**settings)
-        for _ in range(20):
-            client.stepSimulation()
-        log = None if profile is None else client.startStateLogging(client.STATE_LOGGING_PROFILE_TIMINGS, str(profile))
-        start = time.perf_counter()
-        for _ in range(steps):
-            client.stepSimulation()
-        wall = time.perf_counter() - start
-        if log is not None:
-            client.stopStateLogging(log)
+        with world.refined(refinement) if refinement is not None else contextlib.nullcontext():
+            world.step(20)
+            log = None if profile is None else client.startStateLogging(client.STATE_LOGGING_PROFILE_TIMINGS, str(profile))
+            start = time.perf_counter()
+            world.step(steps)
+            wall = time.perf_counter() - start
+            if log is not None:
+                client.stopStateLogging(log)
     return wall / steps * 1e3
 
 
@@ -125,13 +125,11 @@ def main() -> None:
         f"ready in {time.perf_counter() - start:.0f} s wall"
     )
     sim, grip = run.sim, run.sim.grip_refinement
-    pile_settings = dict(fixedTimeStep=sim.time_step, numSolverIterations=sim.solver_iterations, contactERP=sim.contact_erp)
-    grip_settings = dict(fixedTimeStep=sim.time_step / grip.substeps, numSolverIterations=grip.solver_iterations, contactERP=grip.contact_erp)
-    cases = {"pile": (snapshot, pile_settings), "grip": (snapshot, grip_settings), "robot": (None, grip_settings)}
+    cases = {"pile": (snapshot, None), "grip": (snapshot, grip), "robot": (None, grip)}
     cost = {name: [] for name in cases}
     for _ in range(args.repeats):
-        for name, (pile, settings) in cases.items():
-            cost[name].append(step_cost(run, material, pile, settings, args.steps))
+        for name, (pile, refinement) in cases.items():
+            cost[name].append(step_cost(run, material, pile, refinement, args.steps))
     median = {name: statistics.median(values) for name, values in cost.items()}
     labels = {"pile": "pile, pile settings", "grip": "pile, grip settings", "robot": "robot alone, grip settings"}
     for name, values in cost.items():
@@ -157,7 +155,7 @@ def main() -> None:
     print(f"floor of one trial: {least:.1f} s wall, at most {60 / least:.1f} trials per minute per core (target 20)")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "timings.json"
-        step_cost(run, material, snapshot, grip_settings, 50, profile=path)
+        step_cost(run, material, snapshot, grip, 50, profile=path)
         files = list(Path(folder).glob("timings.json*"))
         shares = profile_shares(files[0], ("processIslands", "performDiscreteCollisionDetection", "updateAabbs"))
     print("Bullet profile of 50 grip steps: " + ", ".join(f"{name} {share:.0%}" for name, share in shares.items()))
