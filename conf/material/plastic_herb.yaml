@@ -3,6 +3,7 @@
 # EST: no public figure; a starting value to calibrate (SPEC 6: against E1 only).
 defaults:
   - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - override /robot@_global_.robot: sawyer_actobotics_herbs  # lifts a strand clear of the pile before the reading
   - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: plastic_herb

@@ -2,6 +2,7 @@
 # Lengths in mm, masses in g, stiffness EI in N mm^2.  EST: a starting value to calibrate.
 defaults:
   - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - override /robot@_global_.robot: sawyer_actobotics_herbs  # lifts a strand clear of the pile before the reading
   - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: plastic_herb_bare

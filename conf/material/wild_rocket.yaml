@@ -3,6 +3,7 @@
 # HARDWARE.md range reads as mean +- 2 sd.  Lengths in mm, masses in g, EI in N mm^2.
 defaults:
   - override /sim@_global_.sim: herbs  # jointed strands enter the grip's steps gently (conf/sim/herbs.yaml says why)
+  - override /robot@_global_.robot: sawyer_actobotics_herbs  # lifts a strand clear of the pile before the reading
   - _self_
 _target_: pbtangle.materials.herbs.HerbMaterial
 name: wild_rocket

@@ -70,6 +70,18 @@ def test_herbs_take_their_grip_settings_unless_the_command_line_says_otherwise(c
     assert (staples.grip_erp_ramp, staples.grip_solver_iterations) == (0.0, 100)
 
 
+@pytest.mark.parametrize("name", HERBS)
+def test_herbs_are_lifted_their_longest_strand_higher_than_staples_unless_the_command_line_says_otherwise(compose_config, name):
+    """A strand held by its end hangs its whole length below the tips and must clear the pile top to be weighed."""
+    run = resolve(compose_config([f"material={name}"]))
+    herb = build(run.material)
+    longest = max(herb.strand(i).stem_length for i in range(herb.item_count()))
+    staples = resolve(compose_config(["material=staples"])).robot.lift_height
+    assert run.robot.lift_height * MM >= longest + staples * MM
+    assert resolve(compose_config([f"material={name}", "robot.lift_height=100"])).robot.lift_height == 100
+    assert resolve(compose_config([f"material={name}", "robot=sawyer_actobotics"])).robot.lift_height == staples
+
+
 def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_config, tmp_path):
     """Trial 2 of a 2 g bare pile (seed 0): a plate tip comes down on a stem lying on the area
     and stops on it, 2.2 mm (a stem's thickness) above the floor, pressing it with the mount's
