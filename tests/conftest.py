@@ -1,4 +1,4 @@
-"""Shared fixtures: composing the real Hydra config without running the app."""
+"""Shared fixtures (composing the real Hydra config without running the app) and the suite's order."""
 
 from __future__ import annotations
 
@@ -8,6 +8,12 @@ from hydra.core.global_hydra import GlobalHydra
 
 from pbtangle.config import register
 from pbtangle.sim.assets import resource_dir
+
+
+def pytest_collection_modifyitems(items):
+    """Tests marked ``longest`` start first: on two workers the smoke run (some 8 min) then overlaps
+    everything else instead of starting after a part of it."""
+    items.sort(key=lambda item: item.get_closest_marker("longest") is None)
 
 
 @pytest.fixture

@@ -6,11 +6,14 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from pbtangle.suite import SUITE_FILE
 
 SWEEPS = ["e1_protrusions", "e2_protrusion_length", "e3_snp_consistency", "e4_collision_free", "e5_spread_direction"]
 
 
+@pytest.mark.longest
 def test_smoke_runs_every_experiment_and_reports(tmp_path):
     out = tmp_path / "smoke"
     result = subprocess.run(
