@@ -146,9 +146,10 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
     as A comes up they lean upwards where B lies and catch it rather than let it slide
     off A's free end (with A turned the other way round B slid off).  A droops under
     its own weight and B hangs below it, down to ~75 mm under the plate tips: the mass
-    is read 100 mm above the pile top (``robot.lift_height=100``, the default 40 would
-    leave B within the hanging clearance of the pile top, so that it would not count as
-    lifted).  The plates are aimed at A's stem where it settled under them.
+    is read 100 mm above the pile top (``robot.lift_height=100``: enough here, and cheaper to
+    step than the herbs' 160; the staples' 40 would leave B within the hanging clearance of
+    the pile top, so that it would not count as lifted).  The plates are aimed at A's stem
+    where it settled under them.
     """
     overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
     run = resolve(compose_config(overrides))
