@@ -163,14 +163,31 @@ def between_plates(robot: Robot, bodies) -> set[int]:
 
 
 def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: float) -> list[int]:
-    """Items centred more than ``margin`` outside every place the plates sweep in ``plan``."""
+    """Items lying wholly more than ``margin`` outside every place the plates sweep in ``plan``.
+
+    A rigid item counts by its centre (what the staple results were measured with); a
+    jointed one, a strand up to 12 cm long that may cross under the plates with both ends
+    far outside, by the bounds of each of its links.
+    """
     half_opening = 0.5 * max(plan.aperture, plan.spread_width or 0.0) + plates.thickness + margin
     half_side = 0.5 * plates.width + margin
-    offset = pile.positions()[:, :2] - (plan.x, plan.y)
-    along = offset @ np.array([np.cos(plan.yaw), np.sin(plan.yaw)])
-    across = offset @ np.array([-np.sin(plan.yaw), np.cos(plan.yaw)])
-    far = (np.abs(along) > half_opening) | (np.abs(across) > half_side)
-    return [body for body, beyond in zip(pile.bodies, far) if beyond]
+    along, across = np.array([np.cos(plan.yaw), np.sin(plan.yaw)]), np.array([-np.sin(plan.yaw), np.cos(plan.yaw)])
+    sweep_half_xy = half_opening * np.abs(along) + half_side * np.abs(across)  # the swept rectangle's bounds
+    client, beyond = pile.client, []
+    for body, centre in zip(pile.bodies, pile.positions()):
+        if client.getNumJoints(body):
+            boxes = np.array([client.getAABB(body, link) for link in range(-1, client.getNumJoints(body))])[:, :, :2]
+        else:
+            boxes = np.array([[centre[:2], centre[:2]]])
+        middle, half = boxes.mean(axis=1) - (plan.x, plan.y), 0.5 * (boxes[:, 1] - boxes[:, 0])
+        apart = (  # separated from the swept rectangle along the world's axes or the rectangle's own
+            (np.abs(middle) > sweep_half_xy + half).any(axis=1)
+            | (np.abs(middle @ along) > half_opening + half @ np.abs(along))
+            | (np.abs(middle @ across) > half_side + half @ np.abs(across))
+        )
+        if apart.all():
+            beyond.append(body)
+    return beyond
 
 
 def run_pick(
@@ -205,7 +222,9 @@ def run_pick(
     resting = RestingItems(
         robot.client, pile.bodies, [robot.body], cfg.sim.wake_travel * MM, every,
         rest_after=rest_after, rest_below=pile_top, wake_force=cfg.sim.wake_force,
+        hold_shape=lambda bodies: material.command_joints(robot.client, bodies),
     )
+    world.retimed.append(resting.release_resting_joints)  # after the pile's own callback has commanded every motor
     if cfg.sim.rest_margin is not None:
         resting.rest(out_of_reach(pile, plan, robot.plates, cfg.sim.rest_margin * MM))
 

@@ -115,22 +115,37 @@ def test_an_item_carried_inside_a_plate_is_caught(picked):
     assert caught.worst_plate_overlap > HOLD_PENETRATION_BOUND * STAPLES.thinnest_feature
 
 
+class LinkBounds:
+    """A stand-in client: items 1-4 are rigid, 5 and 6 are strands of two links lying along y."""
+
+    links = {5: [((-0.001, 0.03, 0.0), (0.001, 0.09, 0.002)), ((-0.001, -0.05, 0.0), (0.001, 0.03, 0.002))],
+             6: [((0.04, 0.03, 0.0), (0.05, 0.09, 0.002)), ((0.04, -0.05, 0.0), (0.05, 0.03, 0.002))]}
+
+    def getNumJoints(self, body):
+        return len(self.links.get(body, [None])) - 1
+
+    def getAABB(self, body, link):
+        return self.links[body][link + 1]
+
+
 def test_only_items_beyond_the_plates_reach_and_margin_rest():
-    class Items:  # items on a line along the opening direction and one beside the plates
-        bodies = [1, 2, 3, 4]
+    class Items:  # rigid items on a line along the opening direction and one beside the plates; two strands
+        bodies = [1, 2, 3, 4, 5, 6]
+        client = LinkBounds()
 
         @staticmethod
         def positions():
-            return np.array([[0.0, 0.0, 0.0], [0.030, 0.0, 0.0], [0.040, 0.0, 0.0], [0.0, 0.020, 0.0]])
+            return np.array([[0.0, 0.0, 0.0], [0.030, 0.0, 0.0], [0.040, 0.0, 0.0], [0.0, 0.020, 0.0], [0.0, 0.06, 0.0], [0.045, 0.06, 0.0]])
 
     plates = PlateGeometry(thickness=0.003, width=0.025, length=0.04, max_aperture=0.07112)
     plan = PickPlan(x=0.0, y=0.0, yaw=0.0, aperture=0.04)
-    # reach along the opening: 20 mm half-aperture + 3 mm plate + 5 mm margin = 28 mm; across: 12.5 + 5 mm
-    assert out_of_reach(Items, plan, plates, margin=0.005) == [2, 3, 4]
+    # reach along the opening: 20 mm half-aperture + 3 mm plate + 5 mm margin = 28 mm; across: 12.5 + 5 mm.
+    # Strand 5 is centred 60 mm beside the plates but its second link runs under them: it stays awake.
+    assert out_of_reach(Items, plan, plates, margin=0.005) == [2, 3, 4, 6]
     spread = PickPlan(x=0.0, y=0.0, yaw=0.0, aperture=0.04, spread_width=0.07112)  # reach 35.6 + 3 + 5 = 43.6 mm
     assert out_of_reach(Items, spread, plates, margin=0.005) == [4]
-    turned = PickPlan(x=0.0, y=0.0, yaw=np.pi / 2, aperture=0.04)  # opening along y now
-    assert out_of_reach(Items, turned, plates, margin=0.005) == [2, 3]
+    turned = PickPlan(x=0.0, y=0.0, yaw=np.pi / 2, aperture=0.04)  # opening along y now; across reaches 17.5 mm in x
+    assert out_of_reach(Items, turned, plates, margin=0.005) == [2, 3, 6]
 
 
 def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):

@@ -11,8 +11,21 @@
 # plate tip stopped on was dragged by the close at up to 1.7 m/s, squeezed between the two
 # tips and shot out at 17 m/s, and a 3 g plastic pick passed 1.2 mm into a plate.  At 300 both
 # were valid (0.05 and 0.42 mm); a grip step costs about 2.5 times as much (README "Status").
+# A fresh 30 g pile formed at the default 50 solver iterations settled (every strand below
+# settle_speed when the pick began) 3 times in 7 (seeds 300, 400, 500: 4.2, 178 and 25 mm/s,
+# 7 and 8 strands still moving in the two that did not); formed at 150, 4 times in 5 (seeds
+# 100, 200, 300, 500; seed 400 at 32 mm/s, one strand).  A pick on an unsettled pile is
+# invalid, and a pick costs an hour; forming at 150 cost 1.1-2.3 times as long (232-563 s
+# against 478-988 s, three to four jobs on the two cores).
 defaults:
   - default
   - _self_
+solver_iterations: 150
+# Strands can rest like staples (pbtangle/sim/resting.py: `sim.rest_margin=5` turns it on), but
+# resting changes the trajectory, and it has not yet been shown over 40 paired picks to leave
+# the picked mass unchanged; the carry test's hooked strand was carried without it, and not
+# with it (a knife-edge scene: at 50 pile iterations it was carried both ways).  Until then
+# every strand stays awake (README "Status").
+rest_margin: null
 grip_erp_ramp: 0.025   # s
 grip_solver_iterations: 300

@@ -19,13 +19,34 @@ come to rest again, touching nothing that moves, rest again (optional, ``rest_af
 so the set also shrinks once the plates have passed. Travel, not speed, is the trigger:
 under the grip's stiff contact settings every item of a settled pile jitters at tens of
 mm/s while going nowhere, and a speed rule wakes the whole pile (measured: 457 of 600
-staples in one pick). Only rigid (single-body) items can rest; jointed ones stay awake.
+staples in one pick).
+
+A jointed item (a herb strand) rests the same way, every link at once: each link gets
+zero mass and joins the static group, and its joint motors let go. Bullet's own
+sleeping does not hold a multibody (``activationState``: 5 strands put to sleep fell
+through the floor once they stopped pairing with it), but a multibody whose links all
+weigh nothing does not move, and without motors costs nothing (measured, 5 strands of
+27 links on a floor: 5.2 ms a step awake, 2.2 resting with their motors on, 0.13 with
+them off; 0.05 for the world without them). Its travel is its farthest-moved link's,
+since a strand dragged by one end hardly moves its middle. A resting strand also wakes
+when any item it lay against travels, touching it or not: a strand that the plates press
+down moves away from the one lying across it, which would otherwise float where it lay
+(the carry test's hooked strand did, and was not carried). A woken strand does not rest
+again: resting again, a bare stem under a plate tip pressed by the mount's 3 N rested
+and woke over and over and the pick blew up (7.2 m/s, 2.6 mm into a plate; the pinched-stem
+replay of tests/materials/test_herbs.py), and the carry test lost its hooked strand;
+both were as without resting when only the initial rest applied. An item with soft
+parts (cloth leaves) stays awake: its cloth would fall off a static stem.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from collections.abc import Callable
+
 from pybullet_utils.bullet_client import BulletClient
+
+from pbtangle.sim import soft
 
 # Bullet's broadphase filters (btBroadphaseProxy): a body that moves is in the default
 # group and meets everything; a static one is in the static group and meets all but statics.
@@ -45,6 +66,7 @@ class RestingItems:
         rest_after: int | None = None,
         rest_below: float = np.inf,
         wake_force: float | None = None,
+        hold_shape: Callable[[list[int]], None] | None = None,
     ):
         """``movers`` (the robot) always count as moving; the rules run after every ``every``-th step.
 
@@ -54,6 +76,8 @@ class RestingItems:
         With ``wake_force``, a resting item pressed harder than that at any contact wakes
         too: an item pushed against resting ones cannot travel, so travel alone would
         leave them a wall (measured: closing plates stalled 2 mm into a 60 g pile).
+        ``hold_shape`` commands woken jointed items' motors again (the material's
+        ``command_joints``); without it, jointed items never rest.
         """
         self.client = client
         self._pose = client.getBasePositionAndOrientation  # bound once: each BulletClient lookup builds a partial
@@ -64,11 +88,13 @@ class RestingItems:
         self.rest_after = rest_after
         self.rest_below = rest_below
         self.wake_force = wake_force
+        self.hold_shape = hold_shape
         self.calls = 0
         self.checks = 0
-        self.resting: dict[int, tuple[float, list[float]]] = {}  # body -> mass and inertia to give back
-        self.rested_at = {body: self._position(body) for body in items}  # where each awake item lay
+        self.resting: dict[int, list[tuple[float, list[float]]]] = {}  # body -> each link's mass and inertia to give back
+        self.rested_at = {body: self._points(body) for body in items}  # where each awake item lay (base, then links)
         self.still_since: dict[int, tuple[np.ndarray, int]] = {}  # awake item -> where it has stayed, since which check
+        self.leaning: dict[int, set[int]] = {}  # item -> the resting strands that lay against it when they began to rest
         self.woken = 0
         self.most_awake = 0  # the most items awake at any check
 
@@ -76,29 +102,70 @@ class RestingItems:
     def awake(self) -> list[int]:
         return list(self.rested_at)
 
-    def _position(self, body: int) -> np.ndarray:
-        return np.array(self._pose(body)[0])
+    def _points(self, body: int) -> np.ndarray:
+        """Where the item is: its base and every link (rows of x, y, z)."""
+        points = [self._pose(body)[0]]
+        links = self.client.getNumJoints(body)
+        if links:
+            points += [state[0] for state in self.client.getLinkStates(body, range(links))]
+        return np.array(points)
+
+    @staticmethod
+    def _farthest(now: list[np.ndarray], then: list[np.ndarray]) -> np.ndarray:
+        """Per item, the largest distance any of its points has moved."""
+        if not now:
+            return np.zeros(0)
+        starts = np.cumsum([0] + [len(points) for points in now[:-1]])
+        return np.maximum.reduceat(np.linalg.norm(np.concatenate(now) - np.concatenate(then), axis=1), starts)
+
+    def _can_rest(self, body: int) -> bool:
+        if self.client.getNumJoints(body) == 0:
+            return True
+        return self.hold_shape is not None and not soft.attached(self.client, body)
 
     def rest(self, bodies) -> None:
-        """Hold ``bodies`` (rigid items of this pile) still until they are touched."""
+        """Hold ``bodies`` (items of this pile) still until they are touched."""
+        client = self.client
+        bodies = [body for body in bodies if body not in self.resting and self._can_rest(body)]
+        if any(client.getNumJoints(body) for body in bodies):
+            client.performCollisionDetection()  # what each strand lies against: the pick may not have stepped yet
         for body in bodies:
-            if body in self.resting or self.client.getNumJoints(body) > 0:
-                continue
-            info = self.client.getDynamicsInfo(body, -1)
-            self.resting[body] = (info[0], list(info[2]))
-            self.client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
-            self.client.changeDynamics(body, -1, mass=0.0)
-            self.client.setCollisionFilterGroupMask(body, -1, STATIC_GROUP, EVERY_GROUP ^ STATIC_GROUP)
-            self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_SLEEP)
+            links = range(-1, client.getNumJoints(body))
+            if len(links) > 1:
+                for other in {contact[2] for contact in self._contacts(bodyA=body)} - {body}:
+                    self.leaning.setdefault(other, set()).add(body)
+            self.resting[body] = [(info[0], list(info[2])) for info in (client.getDynamicsInfo(body, link) for link in links)]
+            client.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+            self._release_joints(body)
+            for link in links:
+                client.changeDynamics(body, link, mass=0.0)
+                client.setCollisionFilterGroupMask(body, link, STATIC_GROUP, EVERY_GROUP ^ STATIC_GROUP)
+            client.changeDynamics(body, -1, activationState=client.ACTIVATION_STATE_SLEEP)
             del self.rested_at[body]
             self.still_since.pop(body, None)
 
+    def _release_joints(self, body: int) -> None:
+        """Stop a resting item's joints and let its motors go: a motor costs solver work even on a weightless link."""
+        joints = list(range(self.client.getNumJoints(body)))
+        if joints:
+            for joint, state in zip(joints, self.client.getJointStates(body, joints)):
+                self.client.resetJointState(body, joint, state[0], 0.0)
+            self.client.setJointMotorControlArray(body, joints, self.client.VELOCITY_CONTROL, forces=[0.0] * len(joints))
+
+    def release_resting_joints(self) -> None:
+        """After a change of the world's step (``World.retimed``), when the material has commanded every motor again."""
+        for body in self.resting:
+            self._release_joints(body)
+
     def wake(self, body: int) -> None:
-        mass, inertia = self.resting.pop(body)
-        self.client.changeDynamics(body, -1, mass=mass, localInertiaDiagonal=inertia)
-        self.client.setCollisionFilterGroupMask(body, -1, DEFAULT_GROUP, EVERY_GROUP)
-        self.client.changeDynamics(body, -1, activationState=self.client.ACTIVATION_STATE_WAKE_UP)
-        self.rested_at[body] = self._position(body)
+        client = self.client
+        for link, (mass, inertia) in zip(range(-1, client.getNumJoints(body)), self.resting.pop(body)):
+            client.changeDynamics(body, link, mass=mass, localInertiaDiagonal=inertia)
+            client.setCollisionFilterGroupMask(body, link, DEFAULT_GROUP, EVERY_GROUP)
+        if client.getNumJoints(body):
+            self.hold_shape([body])
+        client.changeDynamics(body, -1, activationState=client.ACTIVATION_STATE_WAKE_UP)
+        self.rested_at[body] = self._points(body)
         self.woken += 1
 
     def __call__(self) -> None:
@@ -108,9 +175,12 @@ class RestingItems:
             return
         self.checks += 1
         bodies = list(self.rested_at)
-        now = np.array([self._pose(b)[0] for b in bodies]).reshape(-1, 3)
-        lay = np.array([self.rested_at[b] for b in bodies]).reshape(-1, 3)
-        moving = [b for b, far in zip(bodies, np.linalg.norm(now - lay, axis=1) > self.wake_travel) if far]
+        now = [self._points(b) for b in bodies]
+        moving = [b for b, far in zip(bodies, self._farthest(now, [self.rested_at[b] for b in bodies]) > self.wake_travel) if far]
+        for body in moving:
+            for strand in self.leaning.pop(body, ()):
+                if strand in self.resting:
+                    self.wake(strand)
         touched = set()
         for body in moving + self.movers:
             for contact in self._contacts(bodyA=body):
@@ -127,7 +197,7 @@ class RestingItems:
         if self.rest_after is not None:
             self._rest_still(bodies, now, touched)
 
-    def _rest_still(self, bodies: list[int], now: np.ndarray, touched: set[int]) -> None:
+    def _rest_still(self, bodies: list[int], now: list[np.ndarray], touched: set[int]) -> None:
         """Rest the items that have stayed still long enough, that nothing moving touches, and that lie in the pile.
 
         A still item has stopped travelling, so it lies where it is now: it no longer
@@ -136,15 +206,15 @@ class RestingItems:
         awake through a whole lift, which then cost 5 times the descent).  Only an item
         below ``rest_below`` (the pile's top) rests again: one that hangs still from what
         the plates hold must stay free to drop (until this version it froze in mid-air
-        during the hold before the reading).
+        during the hold before the reading).  Only rigid items rest again (module docstring).
         """
-        anchors = np.array([self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)]).reshape(-1, 3)
-        shifted = np.linalg.norm(now - anchors, axis=1) > 0.2 * self.wake_travel
-        for body, position, moved in zip(bodies, now, shifted):
+        anchors = [self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)]
+        shifted = self._farthest(now, anchors) > 0.2 * self.wake_travel
+        for body, points, moved in zip(bodies, now, shifted):
             if moved:
-                self.still_since[body] = (position, self.checks)
+                self.still_since[body] = (points, self.checks)
             elif self.checks - self.still_since[body][1] >= self.rest_after:
-                if body in touched or position[2] > self.rest_below:
-                    self.rested_at[body] = position
+                if body in touched or points[:, 2].max() > self.rest_below or self.client.getNumJoints(body):
+                    self.rested_at[body] = points
                 else:
                     self.rest([body])

@@ -59,15 +59,15 @@ def test_configs_build_strands_that_rest_without_touching_themselves(material, n
 
 
 @pytest.mark.parametrize("name", HERBS)
-def test_herbs_take_their_grip_settings_unless_the_command_line_says_otherwise(compose_config, name):
+def test_herbs_take_their_pile_and_grip_settings_unless_the_command_line_says_otherwise(compose_config, name):
     herbs = resolve(compose_config([f"material={name}"])).sim  # conf/sim/herbs.yaml
-    assert (herbs.grip_erp_ramp, herbs.grip_solver_iterations) == (0.025, 300)
+    assert (herbs.solver_iterations, herbs.grip_erp_ramp, herbs.grip_solver_iterations) == (150, 0.025, 300)
     default = resolve(compose_config([f"material={name}", "sim=default"])).sim
-    assert (default.grip_erp_ramp, default.grip_solver_iterations) == (0.0, 100)
+    assert (default.solver_iterations, default.grip_erp_ramp, default.grip_solver_iterations) == (50, 0.0, 100)
     assert resolve(compose_config([f"material={name}", "sim.grip_erp_ramp=0.01"])).sim.grip_erp_ramp == 0.01
     assert resolve(compose_config([f"material={name}", "sim.grip_solver_iterations=200"])).sim.grip_solver_iterations == 200
     staples = resolve(compose_config(["material=staples"])).sim
-    assert (staples.grip_erp_ramp, staples.grip_solver_iterations) == (0.0, 100)
+    assert (staples.solver_iterations, staples.grip_erp_ramp, staples.grip_solver_iterations) == (50, 0.0, 100)
 
 
 @pytest.mark.parametrize("name", HERBS)
@@ -89,8 +89,11 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     tips.  At the grip's former 100 solver iterations the squeezed stem shot out at 17 m/s and
     the trial blew up (10.5 m/s at the reading, 2.9 mm into a plate, two strands off the area);
     at 300 (conf/sim/herbs.yaml) the pick is valid, with at most 0.05 mm of overlap (measured).
+    The pile is formed at the 50 solver iterations it was found with (herbs' piles now form at
+    150); the pick runs inside the grip's settings all the same.
     """
-    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0"]))
+    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
+    run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 2, "test", cache=tmp_path)
     assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"

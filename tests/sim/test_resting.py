@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pbtangle.config import SimConfig
+from pbtangle.config import SimConfig, build, resolve
 from pbtangle.materials.staples import StapleMaterial
 from pbtangle.sim.client import GRAVITY, physics_client
 from pbtangle.sim.resting import RestingItems
@@ -174,3 +174,93 @@ def test_only_items_below_the_pile_top_rest_again(world, rest_below):
         world.step(1, before=press)
         resting()
     assert sorted(resting.awake) == ([] if rest_below > z else sorted([a, b]))
+
+
+@pytest.fixture
+def herb(compose_config):
+    return build(resolve(compose_config(["material=plastic_herb"])).material)
+
+
+def strands_at(world, herb, *xyz):
+    return herb.create_items(world.client, np.array(xyz, dtype=float), np.array([UPRIGHT] * len(xyz)))
+
+
+def points(client, body) -> np.ndarray:
+    links = client.getLinkStates(body, range(client.getNumJoints(body)))
+    return np.array([client.getBasePositionAndOrientation(body)[0], *(state[0] for state in links)])
+
+
+def resting_strands(world, herb, items, **rules):
+    return RestingItems(world.client, items, movers=[], wake_travel=5e-4, hold_shape=lambda bodies: herb.command_joints(world.client, bodies), **rules)
+
+
+def test_a_resting_strand_holds_every_link_still_in_mid_air_and_falls_whole_once_woken(world, herb):
+    client = world.client
+    (strand,) = strands_at(world, herb, (0.0, 0.0, 0.5))
+    client.resetJointState(strand, 0, 0.3)  # bent at one node: its motor would straighten it
+    mass = sum(client.getDynamicsInfo(strand, link)[0] for link in range(-1, client.getNumJoints(strand)))
+    resting = resting_strands(world, herb, [strand])
+    resting.rest([strand])
+    lay = points(client, strand)
+    world.step(100)
+    assert np.array_equal(points(client, strand), lay)
+    resting.wake(strand)
+    world.step(100)
+    fallen = lay[:, 2] - points(client, strand)[:, 2]
+    assert fallen.min() > 0.9 * 0.5 * GRAVITY * 0.1**2  # every link falls: weight and motors are back
+    assert client.getJointState(strand, 0)[0] < 0.25  # springing back straight
+    assert sum(client.getDynamicsInfo(strand, link)[0] for link in range(-1, client.getNumJoints(strand))) == pytest.approx(mass)
+
+
+def test_a_strand_landing_on_a_resting_one_wakes_it(world, herb):
+    below, above = strands_at(world, herb, (0.0, 0.0, 0.3), (0.0, 0.0, 0.3 + herb.size + 0.01))
+    world.client.resetBasePositionAndOrientation(above, [0.0, 0.0, 0.3 + herb.size + 0.01], [0.7071068, 0.0, 0.0, 0.7071068])
+    resting = resting_strands(world, herb, [below, above])
+    resting.rest([below])
+    for _ in range(250):
+        world.step(1)
+        resting()
+    assert resting.woken == 1 and below in resting.awake
+
+
+def test_jointed_items_stay_awake_without_a_way_to_hold_their_shape_again(world, herb):
+    (strand,) = strands_at(world, herb, (0.0, 0.0, 0.5))
+    resting = RestingItems(world.client, [strand], movers=[], wake_travel=5e-4)
+    resting.rest([strand])
+    assert resting.awake == [strand]
+
+
+def test_an_item_s_travel_is_that_of_its_farthest_moved_point():
+    """A strand dragged by one end hardly moves its base: its end's travel counts."""
+    then = [np.zeros((1, 3)), np.zeros((3, 3))]
+    now = [np.array([[0.0, 0.0, 1e-4]]), np.array([[0.0, 0.0, 0.0], [1e-4, 0.0, 0.0], [0.0, 2e-3, 0.0]])]
+    assert RestingItems._farthest(now, then) == pytest.approx([1e-4, 2e-3])
+
+
+def test_a_strand_does_not_rest_again_once_awake(world, herb):
+    """Unlike a staple (above), a strand that falls, lands and lies still stays awake: a
+    pinched stem that rested and woke over and over blew a pick up (module docstring)."""
+    client = world.client
+    (strand,) = strands_at(world, herb, (0.0, 0.0, 0.5))
+    client.resetBasePositionAndOrientation(strand, [0.0, 0.0, herb.size / 2 + 0.002], [0.7071068, 0.0, 0.0, 0.7071068])
+    resting = resting_strands(world, herb, [strand], rest_after=50)
+    for _ in range(600):
+        world.step(1)
+        resting()
+    assert resting.awake == [strand] and resting.checks == 600
+
+
+def test_a_resting_strand_wakes_when_a_strand_it_lay_on_moves_away(world, herb):
+    """Nothing touches it any more, yet it must not float where its support was."""
+    client = world.client
+    along_x, along_y = [0.0, 0.7071068, 0.0, 0.7071068], [-0.7071068, 0.0, 0.0, 0.7071068]
+    below, above = strands_at(world, herb, (0.0, 0.0, 0.03), (0.0, 0.0, 0.06))
+    client.resetBasePositionAndOrientation(below, [0.0, 0.0, 0.03], along_x)
+    client.resetBasePositionAndOrientation(above, [0.0, 0.0, 0.06], along_y)
+    world.step(500)  # both land, one across the other
+    resting = resting_strands(world, herb, [below, above])
+    resting.rest([above])
+    client.resetBasePositionAndOrientation(below, [0.3, 0.0, 0.03], along_x)  # pulled away from under it
+    world.step(1)
+    resting()
+    assert resting.woken == 1 and above in resting.awake
