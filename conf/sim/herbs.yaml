@@ -24,8 +24,9 @@ solver_iterations: 150
 # Strands can rest like staples (pbtangle/sim/resting.py: `sim.rest_margin=5` turns it on), but
 # resting changes the trajectory, and it has not yet been shown over 40 paired picks to leave
 # the picked mass unchanged; the carry test's hooked strand was carried without it, and not
-# with it (a knife-edge scene: at 50 pile iterations it was carried both ways).  Until then
-# every strand stays awake (README "Status").
+# with it (a knife-edge scene: at 50 pile iterations it was carried both ways).  It also buys
+# little: on a 30 g pile 24 of 28 strands reach under the plates (3,602 s a pick against
+# 4,080 awake).  Until then every strand stays awake (README "Resting items").
 rest_margin: null
 grip_erp_ramp: 0.025   # s
 grip_solver_iterations: 300
