@@ -29,21 +29,21 @@ weigh nothing does not move, and without motors costs nothing (measured, 5 stran
 27 links on a floor: 5.2 ms a step awake, 2.2 resting with their motors on, 0.13 with
 them off; 0.05 for the world without them). Its travel is its farthest-moved link's,
 since a strand dragged by one end hardly moves its middle. A resting strand also wakes
-when any item it lay against travels, touching it or not: a strand that the plates press
-down moves away from the one lying across it, which would otherwise float where it lay
-(the carry test's hooked strand did, and was not carried). A woken strand does not rest
-again: resting again, a bare stem under a plate tip pressed by the mount's 3 N rested
-and woke over and over and the pick blew up (7.2 m/s, 2.6 mm into a plate; the pinched-stem
-replay of tests/materials/test_herbs.py), and the carry test lost its hooked strand;
-both were as without resting when only the initial rest applied. An item with soft
+when any item it lay against travels, touching it or not: a strand pressed down or
+pulled away from under another would otherwise leave it floating where it lay. A woken
+strand does not rest again: resting again, a bare stem under a plate tip pressed by the
+mount's 3 N rested and woke over and over and the pick blew up (7.2 m/s, 2.6 mm into a
+plate; the pinched-stem replay of tests/materials/test_herbs.py), and the carry test of
+tests/test_trial.py lost its hooked strand; on the same piles (formed at 50 solver
+iterations) both were as without resting when only the first rest applied. An item with soft
 parts (cloth leaves) stays awake: its cloth would fall off a static stem.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from collections.abc import Callable
 
+import numpy as np
 from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.sim import soft
@@ -80,6 +80,8 @@ class RestingItems:
         ``command_joints``); without it, jointed items never rest.
         """
         self.client = client
+        self._links = {body: client.getNumJoints(body) for body in items}  # joints per item: none for a rigid one
+        self._width = 1 + max(self._links.values(), default=0)  # points per item in _where
         self._pose = client.getBasePositionAndOrientation  # bound once: each BulletClient lookup builds a partial
         self._contacts = client.getContactPoints
         self.movers = list(movers)
@@ -92,7 +94,7 @@ class RestingItems:
         self.calls = 0
         self.checks = 0
         self.resting: dict[int, list[tuple[float, list[float]]]] = {}  # body -> each link's mass and inertia to give back
-        self.rested_at = {body: self._points(body) for body in items}  # where each awake item lay (base, then links)
+        self.rested_at = dict(zip(items, self._where(list(items))))  # where each awake item lay (base, then links)
         self.still_since: dict[int, tuple[np.ndarray, int]] = {}  # awake item -> where it has stayed, since which check
         self.leaning: dict[int, set[int]] = {}  # item -> the resting strands that lay against it when they began to rest
         self.woken = 0
@@ -102,24 +104,28 @@ class RestingItems:
     def awake(self) -> list[int]:
         return list(self.rested_at)
 
-    def _points(self, body: int) -> np.ndarray:
-        """Where the item is: its base and every link (rows of x, y, z)."""
-        points = [self._pose(body)[0]]
-        links = self.client.getNumJoints(body)
-        if links:
-            points += [state[0] for state in self.client.getLinkStates(body, range(links))]
-        return np.array(points)
+    def _where(self, bodies: list[int]) -> np.ndarray:
+        """Where each item is: rows of its base and every link (x, y, z), padded with its base to the widest item's."""
+        bases = [self._pose(body)[0] for body in bodies]
+        if self._width == 1:
+            return np.array(bases).reshape(-1, 1, 3)
+        rows = []
+        for body, base in zip(bodies, bases):
+            links = [state[0] for state in self.client.getLinkStates(body, range(self._links[body]))] if self._links[body] else []
+            rows.append([base, *links] + [base] * (self._width - 1 - len(links)))
+        return np.array(rows).reshape(-1, self._width, 3)
+
+    def _stack(self, rows: list[np.ndarray]) -> np.ndarray:
+        """Items' rows from _where, kept one by one, as one array again (concatenate: np.array of 600 is slower)."""
+        return np.concatenate(rows).reshape(-1, self._width, 3) if rows else np.zeros((0, self._width, 3))
 
     @staticmethod
-    def _farthest(now: list[np.ndarray], then: list[np.ndarray]) -> np.ndarray:
+    def _farthest(now: np.ndarray, then: np.ndarray) -> np.ndarray:
         """Per item, the largest distance any of its points has moved."""
-        if not now:
-            return np.zeros(0)
-        starts = np.cumsum([0] + [len(points) for points in now[:-1]])
-        return np.maximum.reduceat(np.linalg.norm(np.concatenate(now) - np.concatenate(then), axis=1), starts)
+        return np.linalg.norm(now - then, axis=2).max(axis=1)
 
     def _can_rest(self, body: int) -> bool:
-        if self.client.getNumJoints(body) == 0:
+        if not self._links[body]:
             return True
         return self.hold_shape is not None and not soft.attached(self.client, body)
 
@@ -127,11 +133,11 @@ class RestingItems:
         """Hold ``bodies`` (items of this pile) still until they are touched."""
         client = self.client
         bodies = [body for body in bodies if body not in self.resting and self._can_rest(body)]
-        if any(client.getNumJoints(body) for body in bodies):
+        if any(self._links[body] for body in bodies):
             client.performCollisionDetection()  # what each strand lies against: the pick may not have stepped yet
         for body in bodies:
-            links = range(-1, client.getNumJoints(body))
-            if len(links) > 1:
+            links = range(-1, self._links[body])
+            if self._links[body]:
                 for other in {contact[2] for contact in self._contacts(bodyA=body)} - {body}:
                     self.leaning.setdefault(other, set()).add(body)
             self.resting[body] = [(info[0], list(info[2])) for info in (client.getDynamicsInfo(body, link) for link in links)]
@@ -146,7 +152,7 @@ class RestingItems:
 
     def _release_joints(self, body: int) -> None:
         """Stop a resting item's joints and let its motors go: a motor costs solver work even on a weightless link."""
-        joints = list(range(self.client.getNumJoints(body)))
+        joints = list(range(self._links[body]))
         if joints:
             for joint, state in zip(joints, self.client.getJointStates(body, joints)):
                 self.client.resetJointState(body, joint, state[0], 0.0)
@@ -159,13 +165,13 @@ class RestingItems:
 
     def wake(self, body: int) -> None:
         client = self.client
-        for link, (mass, inertia) in zip(range(-1, client.getNumJoints(body)), self.resting.pop(body)):
+        for link, (mass, inertia) in zip(range(-1, self._links[body]), self.resting.pop(body)):
             client.changeDynamics(body, link, mass=mass, localInertiaDiagonal=inertia)
             client.setCollisionFilterGroupMask(body, link, DEFAULT_GROUP, EVERY_GROUP)
-        if client.getNumJoints(body):
+        if self._links[body]:
             self.hold_shape([body])
         client.changeDynamics(body, -1, activationState=client.ACTIVATION_STATE_WAKE_UP)
-        self.rested_at[body] = self._points(body)
+        self.rested_at[body] = self._where([body])[0]
         self.woken += 1
 
     def __call__(self) -> None:
@@ -175,8 +181,9 @@ class RestingItems:
             return
         self.checks += 1
         bodies = list(self.rested_at)
-        now = [self._points(b) for b in bodies]
-        moving = [b for b, far in zip(bodies, self._farthest(now, [self.rested_at[b] for b in bodies]) > self.wake_travel) if far]
+        now = self._where(bodies)
+        travelled = self._farthest(now, self._stack([self.rested_at[b] for b in bodies]))
+        moving = [b for b, far in zip(bodies, travelled > self.wake_travel) if far]
         for body in moving:
             for strand in self.leaning.pop(body, ()):
                 if strand in self.resting:
@@ -197,7 +204,7 @@ class RestingItems:
         if self.rest_after is not None:
             self._rest_still(bodies, now, touched)
 
-    def _rest_still(self, bodies: list[int], now: list[np.ndarray], touched: set[int]) -> None:
+    def _rest_still(self, bodies: list[int], now: np.ndarray, touched: set[int]) -> None:
         """Rest the items that have stayed still long enough, that nothing moving touches, and that lie in the pile.
 
         A still item has stopped travelling, so it lies where it is now: it no longer
@@ -208,13 +215,13 @@ class RestingItems:
         the plates hold must stay free to drop (until this version it froze in mid-air
         during the hold before the reading).  Only rigid items rest again (module docstring).
         """
-        anchors = [self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)]
+        anchors = self._stack([self.still_since.setdefault(b, (p, self.checks))[0] for b, p in zip(bodies, now)])
         shifted = self._farthest(now, anchors) > 0.2 * self.wake_travel
         for body, points, moved in zip(bodies, now, shifted):
             if moved:
                 self.still_since[body] = (points, self.checks)
             elif self.checks - self.still_since[body][1] >= self.rest_after:
-                if body in touched or points[:, 2].max() > self.rest_below or self.client.getNumJoints(body):
+                if body in touched or points[:, 2].max() > self.rest_below or self._links[body]:
                     self.rested_at[body] = points
                 else:
                     self.rest([body])

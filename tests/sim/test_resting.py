@@ -232,8 +232,8 @@ def test_jointed_items_stay_awake_without_a_way_to_hold_their_shape_again(world,
 
 def test_an_item_s_travel_is_that_of_its_farthest_moved_point():
     """A strand dragged by one end hardly moves its base: its end's travel counts."""
-    then = [np.zeros((1, 3)), np.zeros((3, 3))]
-    now = [np.array([[0.0, 0.0, 1e-4]]), np.array([[0.0, 0.0, 0.0], [1e-4, 0.0, 0.0], [0.0, 2e-3, 0.0]])]
+    then = np.zeros((2, 3, 3))  # a rigid item (its base, repeated) and a strand (base and two links)
+    now = np.array([[[0.0, 0.0, 1e-4]] * 3, [[0.0, 0.0, 0.0], [1e-4, 0.0, 0.0], [0.0, 2e-3, 0.0]]])
     assert RestingItems._farthest(now, then) == pytest.approx([1e-4, 2e-3])
 
 
