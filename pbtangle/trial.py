@@ -175,8 +175,8 @@ def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: floa
     sweep_half_xy = half_opening * np.abs(along) + half_side * np.abs(across)  # the swept rectangle's bounds
     client, beyond = pile.client, []
     for body, centre in zip(pile.bodies, pile.positions()):
-        if client.getNumJoints(body):
-            boxes = np.array([client.getAABB(body, link) for link in range(-1, client.getNumJoints(body))])[:, :, :2]
+        if links := client.getNumJoints(body):
+            boxes = np.array([client.getAABB(body, link) for link in range(-1, links)])[:, :, :2]
         else:
             boxes = np.array([[centre[:2], centre[:2]]])
         middle, half = boxes.mean(axis=1) - (plan.x, plan.y), 0.5 * (boxes[:, 1] - boxes[:, 0])

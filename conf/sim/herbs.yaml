@@ -15,8 +15,8 @@
 # settle_speed when the pick began) 3 times in 7 (seeds 300, 400, 500: 4.2, 178 and 25 mm/s,
 # 7 and 8 strands still moving in the two that did not); formed at 150, 4 times in 5 (seeds
 # 100, 200, 300, 500; seed 400 at 32 mm/s, one strand).  A pick on an unsettled pile is
-# invalid, and a pick costs an hour; forming at 150 cost 1.1-2.3 times as long (232-563 s
-# against 478-988 s, three to four jobs on the two cores).
+# invalid, and a pick costs an hour; forming at 150 took 0.95-2.3 times as long per seed
+# (478-988 s against 232-563 s, three to four jobs on the two cores).
 defaults:
   - default
   - _self_
