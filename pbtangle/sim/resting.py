@@ -177,7 +177,10 @@ class RestingItems:
     def __call__(self) -> None:
         """After a step: wake every resting item that a moving body touches; rest the still ones again."""
         self.calls += 1
-        if self.calls % self.every or not (self.resting or self.rest_after is not None):
+        if self.calls % self.every:
+            return
+        if not (self.resting or self.rest_after is not None):
+            self.most_awake = max(self.most_awake, len(self.rested_at))  # nothing rests or can: every item is stepped
             return
         self.checks += 1
         bodies = list(self.rested_at)

@@ -55,6 +55,14 @@ def test_an_item_that_travels_wakes_the_resting_item_it_lands_on(world):
     assert height(world, below) < 0.29  # awake, it falls too
 
 
+def test_without_resting_every_item_counts_as_awake(world):
+    items = staples_at(world, (0.0, 0.0, 0.3), (0.05, 0.0, 0.3))
+    resting = RestingItems(world.client, items, movers=[], wake_travel=5e-4)
+    world.step(1)
+    resting()
+    assert resting.most_awake == 2 and resting.checks == 0
+
+
 def test_an_item_at_rest_beside_a_resting_one_wakes_nothing(world):
     # two staples lying flat on the floor, 0.1 mm apart (inside the contact threshold): nothing travels
     z = 0.5 * STAPLES.wire_width * 1e-3 + 1e-5
