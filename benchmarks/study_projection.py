@@ -1,11 +1,14 @@
 """How long the whole study (E1-E7 at full trial counts) takes, from measured per-pick costs.
 
-    python benchmarks/study_projection.py RESULTS_DIR [RESULTS_DIR ...] [--cores 2]
+    python benchmarks/study_projection.py RESULTS_DIR [RESULTS_DIR ...] [--cores 2] [--cost MATERIAL=SECONDS ...]
 
 Counts the picks of every preset in conf/experiment (conditions of its sweep times its
 trials, E6 summed over its parts) and prices them with the median whole-trial wall time
 (``trial_wall_s``: rebuild, re-pack, look, plan, pick, measure) measured per material in
-the given results directories.  Materials without a measurement are listed as such.
+the given results directories: a job's or sweep's ``trials.csv`` files, or the
+``all_trials.csv`` of a report (``docs/results/``).  ``--cost`` prices a material from a
+measurement kept elsewhere (a herb trial's wall time from the README, say).  Materials
+without a measurement are listed as such.
 """
 
 from __future__ import annotations
@@ -45,7 +48,9 @@ def preset_picks(name: str) -> dict[str, int]:
 
 def measured_costs(directories: list[Path]) -> pd.Series:
     """Median whole-trial wall time (s) per material over every trials.csv found."""
-    files = [f for d in directories for f in d.rglob("trials.csv")]
+    files = [f for d in directories for pattern in ("trials.csv", "all_trials.csv") for f in d.rglob(pattern)]
+    if not files:
+        raise SystemExit(f"no trials.csv or all_trials.csv under {', '.join(map(str, directories))}")
     frame = pd.concat([pd.read_csv(f) for f in files], ignore_index=True)
     column = "trial_wall_s" if "trial_wall_s" in frame else "wall_s"
     return frame.groupby("material")[column].median()
@@ -55,9 +60,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path, nargs="+")
     parser.add_argument("--cores", type=int, default=2, help="jobs run side by side (the joblib launcher)")
+    parser.add_argument("--cost", action="append", default=[], metavar="MATERIAL=SECONDS",
+                        help="a whole trial's wall time measured elsewhere; wins over the results")
     args = parser.parse_args()
     register()
     costs = measured_costs(args.results)
+    for given in args.cost:
+        material, _, seconds = given.partition("=")
+        costs[material] = float(seconds)
     rows, total = [], 0.0
     for name in STUDY:
         for material, picks in preset_picks(name).items():
