@@ -10,12 +10,13 @@ defaults:
 cpus_per_task: 1
 tasks_per_node: 1
 nodes: 1
-# GB per job. A job on a 1.5 g pile peaks at ~200 MB RSS; the 60 g pile (~600 bodies) was
-# not measured here, and 2 GB is meant as ample headroom. Raise it if Slurm reports OOM.
+# GB per job. A job on a 1.5 g pile peaks at ~200 MB RSS and one on a 30 g staple pile at
+# ~315 MB; 2 GB is meant as ample headroom. Raise it if Slurm reports OOM.
 mem_gb: 2
 # Minutes per job: the pile's pour plus all `trials` picks. A 60 g staple trial takes
-# ~1-1.5 min and a 30 g herb trial ~10 min on one core (README: Cost today), so 60 fits
-# dozens of staple trials; raise it for herbs, e.g. trials=10 -> hydra.launcher.timeout_min=180.
+# ~2-5 min on one core, and a 30 g herb trial 75-95 min (its pile 8-16 min, its pick
+# 60-80 min; README "Cost today"), so 60 fits a dozen staple trials; for herbs give each
+# trial 100 min, e.g. trials=5 -> hydra.launcher.timeout_min=500.
 timeout_min: 60
 # Jobs of the array running at once.
 array_parallelism: 64
