@@ -31,7 +31,7 @@ friction: 0.4                # strand on strand (pair coefficient), plastic-plas
 plate_friction: 0.4          # strand on the aluminium plates (EST, within the plastic range)
 rolling_friction: 1.0e-5      # m, EST: rolling resistance (0.01 mm: ~1 % of the stem radius); without it bare stems tipped
                              # out rolled on at up to 150 rad/s and 0 of 3 re-formed 10 g bare piles settled (3 of 3 with it;
-                             # a 30 g one still rolled at 26 rad/s; README "Status")
+                             # a 30 g one still rolled at 26 rad/s; docs/herb_physics.md)
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch
 bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check

@@ -5,12 +5,12 @@
 # touched anything.  The ramp starts the grip's ERP at the pile's rate per second (0.2 per
 # 1 ms = 0.025 per 1/8 ms) and raises it to grip_contact_erp over 25 ms, while the plates
 # are still above the pile (the descent starts 3 mm above its top at 2 cm/s): the same
-# pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; README "Status").
+# pile then stayed below 0.16 m/s, and 0.05 m/s once at ERP 0.8 (measured; docs/herb_physics.md).
 # A light link pinched between a plate and the floor under the mount's 3 N (some 5,000 times
 # its weight) is more than 100 solver iterations can hold: on a 2 g bare pile a stem that a
 # plate tip stopped on was dragged by the close at up to 1.7 m/s, squeezed between the two
 # tips and shot out at 17 m/s, and a 3 g plastic pick passed 1.2 mm into a plate.  At 300 both
-# were valid (0.05 and 0.42 mm); a grip step costs about 2.5 times as much (README "Status").
+# were valid (0.05 and 0.42 mm); a grip step costs about 2.5 times as much (docs/herb_physics.md).
 # A fresh 30 g pile formed at the default 50 solver iterations settled (every strand below
 # settle_speed when the pick began) 3 times in 7 (seeds 300, 400, 500: 4.2, 178 and 25 mm/s,
 # 7 and 8 strands still moving in the two that did not); formed at 150, 4 times in 5 (seeds
