@@ -40,6 +40,14 @@ def job_trials(root: Path) -> dict[str, pd.DataFrame]:
     return jobs
 
 
+def discordant(what: str, in_awake: pd.Series, in_resting: pd.Series) -> str:
+    """How many trials had ``what`` in one job only, with McNemar's exact test (same piles)."""
+    in_awake, in_resting = in_awake.astype(bool), in_resting.astype(bool)
+    only_awake, only_resting = int((in_awake & ~in_resting).sum()), int((in_resting & ~in_awake).sum())
+    p = stats.binomtest(only_awake, only_awake + only_resting).pvalue if only_awake + only_resting else float("nan")
+    return f"  {what} in one job only: awake {only_awake}, resting {only_resting} (McNemar exact p = {p:.3f})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep", type=Path, help="the sweep dir holding both jobs")
@@ -64,10 +72,13 @@ def main() -> None:
         f"Welch p = {result.welch_p:.3f}; Brown-Forsythe p = {result.brown_forsythe_p:.3f}; "
         f"Kolmogorov-Smirnov p = {stats.ks_2samp(a, b).pvalue:.3f}{'; ' + result.note if result.note else ''}"
     )
-    empty_awake, empty_resting = awake.loc[valid, "discarded"].astype(bool), resting.loc[valid, "discarded"].astype(bool)
-    only_awake, only_resting = int((empty_awake & ~empty_resting).sum()), int((empty_resting & ~empty_awake).sum())
-    mcnemar = stats.binomtest(only_awake, only_awake + only_resting).pvalue if only_awake + only_resting else float("nan")
-    print(f"  lifted nothing in one job only: awake {only_awake}, resting {only_resting} (McNemar exact p = {mcnemar:.3f})")
+    print(discordant("lifted nothing", awake.loc[valid, "discarded"], resting.loc[valid, "discarded"]))
+    deepest = stats.wilcoxon(resting["max_penetration_mm"], awake["max_penetration_mm"]).pvalue
+    print(
+        f"  deepest plate overlap: median {awake['max_penetration_mm'].median():.3f} mm awake, "
+        f"{resting['max_penetration_mm'].median():.3f} mm resting (paired Wilcoxon p = {deepest:.3f})"
+    )
+    print(discordant("invalid", ~awake["valid"].astype(bool), ~resting["valid"].astype(bool)))
     for column, what in (("wall_s", "pick"), ("trial_wall_s", "whole trial")):
         ratio = (awake[column] / resting[column]).median()
         print(f"{what}: median {awake[column].median():.1f} s awake, {resting[column].median():.1f} s resting; awake/resting median x{ratio:.2f}")
