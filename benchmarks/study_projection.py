@@ -67,7 +67,10 @@ def main() -> None:
     costs = measured_costs(args.results)
     for given in args.cost:
         material, _, seconds = given.partition("=")
-        costs[material] = float(seconds)
+        try:
+            costs[material] = float(seconds)
+        except ValueError:
+            parser.error(f"--cost {given}: expected MATERIAL=SECONDS, e.g. plastic_herb=4600")
     rows, total = [], 0.0
     for name in STUDY:
         for material, picks in preset_picks(name).items():
