@@ -47,7 +47,8 @@ def app(cfg: DictConfig) -> float | None:
         if cfg.get("experiment") and cfg.experiment.get("parts"):
             steps = OmegaConf.to_container(cfg.experiment.parts, resolve=True)
             part_overrides = list(cfg.experiment.get("part_overrides", []))
-            report = run_suite(resolve(cfg), steps, list(HydraConfig.get().overrides.task), part_overrides, output)
+            workers = int(cfg.experiment.get("workers", 1))
+            report = run_suite(resolve(cfg), steps, list(HydraConfig.get().overrides.task), part_overrides, output, workers)
             log.info("%s finished -> %s", experiment, report)
             return
         frame = run_trials(cfg, output, experiment=experiment)

@@ -1,4 +1,4 @@
-"""Experiments made of steps: run other presets in order, fit picking models between them.
+"""Experiments made of steps: run other presets, fit picking models between them.
 
 Most presets are one sweep (``hydra.mode: MULTIRUN`` inside the preset).  Some are a
 sequence: E6 trains on picks at several apertures, fits the model, then picks to target
@@ -13,6 +13,11 @@ output, so it meets the same validation, caching, resume and report as a direct 
 parent's command-line overrides and ``experiment.part_overrides`` are passed down.  A
 fit that the skill refuses (mass does not increase with aperture) is recorded, and the
 parts that ``needs`` its model are skipped with the reason, in ``suite.json``.
+
+``experiment.workers`` (default 1) runs that many parts at a time, each as soon as what it
+depends on has finished: a ``fit`` waits for the run it reads, a ``run`` with ``needs``
+for the fits that make those models (or, when they are made elsewhere, for every part
+before it), and any other ``run`` for nothing.  So E6's two plants train at once.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import json
 import logging
 import subprocess
 import sys
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from pathlib import Path
 
 import pandas as pd
@@ -37,8 +43,10 @@ SUITE_FILE = "suite.json"  # what each part did: done, refused (a model fit) or 
 WHOLE_AXES = ("strategy", "material")  # a limited sweep still tries every method and material
 
 
-def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part_overrides: list[str], output: Path) -> Path:
-    """Run ``parts`` in order under ``output``; returns the combined report."""
+def run_suite(
+    run: RunConfig, parts: list[dict], user_overrides: list[str], part_overrides: list[str], output: Path, workers: int = 1
+) -> Path:
+    """Run ``parts`` under ``output``, ``workers`` at a time as their dependencies allow; returns the combined report."""
     models_dir = Path(run.models_dir).resolve()
     shared = [
         f"trials_scale={run.trials_scale}",
@@ -49,47 +57,89 @@ def run_suite(run: RunConfig, parts: list[dict], user_overrides: list[str], part
         *([] if run.sweep_limit is None else [f"sweep_limit={run.sweep_limit}"]),
         *([] if run.pile_cache is None else [f"pile_cache={Path(run.pile_cache).resolve()}"]),
     ]
-    own = {"experiment", *(s.split("=")[0] for s in shared)}
-    passed = [o for o in user_overrides if o.split("=")[0].lstrip("+~") not in own and not o.startswith("hydra.")]
-    outcomes = []
-    for part in parts:
+    own = {"experiment", *map(key, shared)}
+    passed = [o for o in user_overrides if key(o) not in own and not key(o).startswith(("hydra.", "experiment."))]
+    if workers < 1:
+        raise ConfigError(f"experiment.workers: {workers} must be at least 1")
+    output.mkdir(parents=True, exist_ok=True)
+
+    def do(part: dict) -> dict:
         if "run" in part:
             missing = [m for m in part.get("needs", []) if not (models_dir / f"{m}.json").exists()]
             if missing:
-                outcomes.append({"part": part["run"], "status": "skipped", "reason": f"no fitted model {', '.join(missing)}"})
-            else:
-                limited = [] if run.sweep_limit is None else limited_sweep(part["run"], run.sweep_limit)
-                run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed, *limited])
-                outcomes.append({"part": part["run"], "status": "done"})
-        elif "fit" in part:
-            try:
-                path = fit_part(part["fit"], output, models_dir, run.skill.kind)
-                outcomes.append({"part": f"fit {part['fit']['model']}", "status": "done", "model": str(path)})
-            except SkillError as error:  # a training set that does not increase: recorded, the parts needing it skip
-                log.warning("suite: model %s refused: %s", part["fit"]["model"], error)
-                outcomes.append({"part": f"fit {part['fit']['model']}", "status": "refused", "reason": str(error)})
-        else:
-            raise ConfigError(f"experiment.parts: {part} is neither a 'run' nor a 'fit' step")
-        (output / SUITE_FILE).write_text(json.dumps(outcomes, indent=2))
+                return {"part": part["run"], "status": "skipped", "reason": f"no fitted model {', '.join(missing)}"}
+            limited = [] if run.sweep_limit is None else limited_sweep(part["run"], run.sweep_limit)
+            nested = [f"++experiment.workers={workers}"] if preset(part["run"]).get("experiment", {}).get("parts") else []
+            run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed, *limited, *nested])
+            return {"part": part["run"], "status": "done"}
+        try:
+            path = fit_part(part["fit"], output, models_dir, run.skill.kind)
+            return {"part": f"fit {part['fit']['model']}", "status": "done", "model": str(path)}
+        except SkillError as error:  # a training set that does not increase: recorded, the parts needing it skip
+            log.warning("suite: model %s refused: %s", part["fit"]["model"], error)
+            return {"part": f"fit {part['fit']['model']}", "status": "refused", "reason": str(error)}
+
+    outcomes: dict[int, dict] = {}
+    waiting = dict(enumerate(dependencies(parts)))
+    running: dict[Future, int] = {}
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        while waiting or running:
+            ready = [i for i, needs in waiting.items() if needs <= outcomes.keys()]
+            for i in ready[: workers - len(running)]:
+                del waiting[i]
+                running[pool.submit(do, parts[i])] = i
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:  # a failed part raises here: no new part starts, the pool lets the running ones finish
+                outcomes[running.pop(future)] = future.result()
+            (output / SUITE_FILE).write_text(json.dumps([outcomes[i] for i in sorted(outcomes)], indent=2))
     return write_report(output)
 
 
-def limited_sweep(preset: str, limit: int) -> list[str]:
+def dependencies(parts: list[dict]) -> list[set[int]]:
+    """For each part, the indices of the earlier parts that must finish before it starts."""
+    for part in parts:
+        if "run" not in part and "fit" not in part:
+            raise ConfigError(f"experiment.parts: {part} is neither a 'run' nor a 'fit' step")
+    made_by = {}
+    needs = []
+    for i, part in enumerate(parts):
+        if "fit" in part:
+            reads = [j for j in range(i) if parts[j].get("run") == part["fit"]["results"]]
+            needs.append(set(reads) if reads else set(range(i)))
+            made_by[part["fit"]["model"]] = i
+        elif all(m in made_by for m in part.get("needs", [])):
+            needs.append({made_by[m] for m in part.get("needs", [])})
+        else:  # a model made elsewhere (E7 needs E6's, fitted inside E6's own suite): after everything before it
+            needs.append(set(range(i)))
+    return needs
+
+
+def key(override: str) -> str:
+    """The config key an override sets (``++experiment.workers=2`` -> ``experiment.workers``)."""
+    return override.split("=")[0].lstrip("+~")
+
+
+def preset(name: str):
+    """A preset's own YAML, uncomposed."""
+    return OmegaConf.load(resource_dir("conf") / "experiment" / f"{name}.yaml")
+
+
+def limited_sweep(name: str, limit: int) -> list[str]:
     """Override of a preset's sweep keeping every strategy and material, and ``limit`` values of the other axes."""
-    params = OmegaConf.load(resource_dir("conf") / "experiment" / f"{preset}.yaml").get("hydra", {}).get("sweeper", {}).get("params")
+    params = preset(name).get("hydra", {}).get("sweeper", {}).get("params")
     if not params:
         return []
     kept = {k: str(v).split(",") if k in WHOLE_AXES else str(v).split(",")[:limit] for k, v in params.items()}
     return ["hydra.sweeper.params={" + ",".join(f"{k}:'{','.join(v)}'" for k, v in kept.items()) + "}"]
 
 
-def run_part(preset: str, directory: Path, overrides: list[str]) -> None:
+def run_part(name: str, directory: Path, overrides: list[str]) -> None:
     """One preset as its own child run, in ``directory`` (its sweep or run dir)."""
     command = [
         sys.executable,
         "-m",
         "pbtangle",
-        f"experiment={preset}",
+        f"experiment={name}",
         *overrides,
         f"hydra.sweep.dir={directory}",
         f"hydra.run.dir={directory}",
@@ -97,7 +147,7 @@ def run_part(preset: str, directory: Path, overrides: list[str]) -> None:
     log.info("suite: %s", " ".join(command[2:]))
     finished = subprocess.run(command)
     if finished.returncode != 0:
-        raise ConfigError(f"experiment.parts: {preset} failed (exit {finished.returncode}); see its log in {directory}")
+        raise ConfigError(f"experiment.parts: {name} failed (exit {finished.returncode}); see its log in {directory}")
 
 
 def fit_part(step: dict, output: Path, models_dir: Path, kind: str) -> Path:

@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import json
+import threading
+import time
 
 import pandas as pd
 import pytest
+from omegaconf import OmegaConf
 
-from pbtangle.config import resolve
+from pbtangle import suite
+from pbtangle.config import ConfigError, resolve
 from pbtangle.skill import load_model
-from pbtangle.suite import SUITE_FILE, fit_part, run_suite
+from pbtangle.suite import SUITE_FILE, dependencies, fit_part, run_suite
 from pbtangle.trial import TrialRecord
 
 COLUMNS = list(TrialRecord.__dataclass_fields__)
@@ -57,3 +61,40 @@ def test_a_run_step_is_the_preset_run_as_a_child_sweep(compose_config, tmp_path)
     assert len(files) == 2
     assert sorted(pd.concat(map(pd.read_csv, files))["protrusion_length_mm"]) == [8.0, 10.0]
     assert report.exists() and "E2" in report.read_text()
+
+
+def test_each_part_waits_only_for_what_it_depends_on(compose_config):
+    parts = OmegaConf.to_container(compose_config(["experiment=e6_mass_skill"]).experiment.parts)
+    parts.append({"run": "e7_transfer", "needs": ["made_elsewhere"]})  # e.g. inside another suite: waits for all
+    assert dependencies(parts) == [set(), {0}, {0}, {1, 2}, set(), {4}, {4}, {5, 6}, set(range(8))]
+
+
+def test_independent_parts_run_at_once_and_a_failure_stops_new_ones(compose_config, tmp_path, monkeypatch):
+    spans, lock = {}, threading.Lock()
+
+    def fake_run_part(name, directory, overrides):
+        with lock:
+            spans[name] = [time.monotonic(), None]
+        time.sleep(0.3)
+        spans[name][1] = time.monotonic()
+        if name == "e3_snp_consistency":
+            raise ConfigError(f"experiment.parts: {name} failed")
+
+    monkeypatch.setattr(suite, "run_part", fake_run_part)
+    monkeypatch.setattr(suite, "write_report", lambda output: output / "report.md")  # no picks to report
+    run = resolve(compose_config([f"models_dir={tmp_path / 'models'}"]))
+    parts = [{"run": "e1_protrusions"}, {"run": "e2_protrusion_length"}]
+    run_suite(run, parts, [], [], tmp_path / "both", workers=2)
+    assert spans["e2_protrusion_length"][0] < spans["e1_protrusions"][1]  # overlapped
+    spans.clear()
+    parts = [{"run": "e3_snp_consistency"}, {"run": "e4_collision_free"}, {"run": "e5_spread_direction"}]
+    with pytest.raises(ConfigError, match="e3_snp_consistency failed"):
+        run_suite(run, parts, [], [], tmp_path / "failing", workers=2)
+    assert spans["e4_collision_free"][1] is not None  # the part running beside it finished
+    assert "e5_spread_direction" not in spans  # and nothing started after the failure
+
+
+def test_a_suite_needs_at_least_one_worker(compose_config, tmp_path):
+    run = resolve(compose_config([f"models_dir={tmp_path / 'models'}"]))
+    with pytest.raises(ConfigError, match="experiment.workers"):
+        run_suite(run, [{"run": "e1_protrusions"}], [], [], tmp_path, workers=0)

@@ -9,6 +9,7 @@
 #   python -m pbtangle experiment=e6_mass_skill [trials_scale=0.25]
 experiment:
   name: e6_mass_skill
+  workers: 1  # parts at a time: experiment.workers=2 trains both plants at once (one core each)
   question: does SnP lower the error of mass-constrained picking?
   parts:
     - run: e6_train_plastic_herb

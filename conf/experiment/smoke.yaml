@@ -5,6 +5,7 @@
 #   python -m pbtangle experiment=smoke
 experiment:
   name: smoke
+  workers: 2  # parts at a time (E6 inherits it): the run then spreads over both cores
   parts:
     - run: e1_protrusions
     - run: e2_protrusion_length
