@@ -97,16 +97,14 @@ def run_suite(
 
 def dependencies(parts: list[dict]) -> list[set[int]]:
     """For each part, the indices of the earlier parts that must finish before it starts."""
-    for part in parts:
-        if "run" not in part and "fit" not in part:
-            raise ConfigError(f"experiment.parts: {part} is neither a 'run' nor a 'fit' step")
-    made_by = {}
-    needs = []
+    made_by, needs = {}, []
     for i, part in enumerate(parts):
         if "fit" in part:
-            reads = [j for j in range(i) if parts[j].get("run") == part["fit"]["results"]]
-            needs.append(set(reads) if reads else set(range(i)))
+            reads = {j for j in range(i) if parts[j].get("run") == part["fit"]["results"]}
+            needs.append(reads or set(range(i)))
             made_by[part["fit"]["model"]] = i
+        elif "run" not in part:
+            raise ConfigError(f"experiment.parts: {part} is neither a 'run' nor a 'fit' step")
         elif all(m in made_by for m in part.get("needs", [])):
             needs.append({made_by[m] for m in part.get("needs", [])})
         else:  # a model made elsewhere (E7 needs E6's, fitted inside E6's own suite): after everything before it

@@ -67,6 +67,8 @@ def test_each_part_waits_only_for_what_it_depends_on(compose_config):
     parts = OmegaConf.to_container(compose_config(["experiment=e6_mass_skill"]).experiment.parts)
     parts.append({"run": "e7_transfer", "needs": ["made_elsewhere"]})  # e.g. inside another suite: waits for all
     assert dependencies(parts) == [set(), {0}, {0}, {1, 2}, set(), {4}, {4}, {5, 6}, set(range(8))]
+    with pytest.raises(ConfigError, match="neither a 'run' nor a 'fit'"):  # refused before any part runs
+        dependencies([{"run": "e1_protrusions"}, {"plot": "e1_protrusions"}])
 
 
 def test_independent_parts_run_at_once_and_a_failure_stops_new_ones(compose_config, tmp_path, monkeypatch):
