@@ -11,7 +11,7 @@ from pbtangle.sim.assets import resource_dir
 
 
 def pytest_collection_modifyitems(items):
-    """Tests marked ``longest`` start first: on two workers the smoke run (some 9 min) then overlaps
+    """Tests marked ``longest`` start first: on two workers the smoke run (some 10 min) then overlaps
     everything else instead of starting after a part of it."""
     items.sort(key=lambda item: item.get_closest_marker("longest") is None)
 
