@@ -77,9 +77,10 @@ def test_independent_parts_run_at_once_and_a_failure_stops_new_ones(compose_conf
     def fake_run_part(name, directory, overrides):
         with lock:
             spans[name] = [time.monotonic(), None]
-        time.sleep(0.3)
+        failing = name == "e3_snp_consistency"
+        time.sleep(0.05 if failing else 0.3)  # it fails while its neighbour still runs, whatever the scheduling
         spans[name][1] = time.monotonic()
-        if name == "e3_snp_consistency":
+        if failing:
             raise ConfigError(f"experiment.parts: {name} failed")
 
     monkeypatch.setattr(suite, "run_part", fake_run_part)
