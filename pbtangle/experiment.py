@@ -46,6 +46,7 @@ SNAPSHOT_FORMAT = 5  # bump when PileSnapshot or the way piles form changes (5: 
 PICK_ONLY_SETTINGS = (
     "grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "grip_erp_ramp",
     "rest_margin", "wake_travel", "wake_check_time", "rest_after", "wake_force")
+PICK_ONLY_MATERIAL = ("plate_friction", "squash_stiffness", "squash_damping")  # how items meet the plates: no plate touches a forming pile
 
 
 @dataclass
@@ -87,7 +88,7 @@ def pile_key(run: RunConfig) -> str:
     """
     shaping = {
         "format": SNAPSHOT_FORMAT,
-        "material": run.material,
+        "material": {k: v for k, v in run.material.items() if k not in PICK_ONLY_MATERIAL},
         "scene": asdict(run.scene),
         "sim": {k: v for k, v in asdict(run.sim).items() if k not in PICK_ONLY_SETTINGS},
         "seed": run.seed,

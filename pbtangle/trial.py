@@ -213,7 +213,7 @@ def run_pick(
     pile_top = pile.top_z()
     pile_speed = float(pile.speeds().max())
     escaped_before = pile.escaped()  # an item the forming pile lost (a strand rolled off the open area) is not the pick's doing
-    robot.set_plate_friction(plate_surface(material.friction, material.plate_friction))
+    robot.set_plate_surface(plate_surface(material.friction, material.plate_friction), material.squash_stiffness, material.squash_damping)
     monitor = PenetrationMonitor(robot, pile.bodies)
     grip_step = cfg.sim.time_step / cfg.sim.grip_substeps
     every = max(1, round(cfg.sim.wake_check_time / grip_step))

@@ -32,6 +32,8 @@ def test_a_pile_is_named_by_what_shapes_it_and_numbers_by_value(compose_config):
     assert pile_key(resolve(compose_config(["material.pile_mass=60", "strategy=snp", "sim.grip_substeps=4"]))) == base
     resting = ["sim.rest_margin=10", "sim.wake_travel=1", "sim.wake_check_time=0.001", "sim.rest_after=0.05", "sim.wake_force=0.05"]
     assert pile_key(resolve(compose_config(["material.pile_mass=60", *resting]))) == base  # rules of the pick only
+    plates = ["material.plate_friction=0.3", "+material.squash_stiffness=1e6", "+material.squash_damping=10"]
+    assert pile_key(resolve(compose_config(["material.pile_mass=60", *plates]))) == base  # how items meet the plates
     assert pile_key(resolve(compose_config(["material.pile_mass=61"]))) != base
     assert pile_key(resolve(compose_config(["material.pile_mass=60", "seed=1"]))) != base
 

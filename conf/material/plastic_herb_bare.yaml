@@ -21,6 +21,10 @@ joint_spring_back: 0.05      # per step, EST: as plastic_herb
 joint_damping: 0.5           # per step, EST: as plastic_herb
 friction: 0.4                # strand on strand (pair coefficient), plastic-plastic, HARDWARE.md EST 0.2-0.6
 plate_friction: 0.4          # strand on the aluminium plates (EST, within the plastic range)
+squash_stiffness: 2.0e5      # N/m a contact point, EST: Hertz line contact of a 2.2 mm soft-PVC stem (E ~ 25 MPa) along a 10 mm
+                             # link gives 1-3 x 10^5 N/m.  Rigid plates shot stems out; of 0.5, 1 and 2 x 10^5, each damped
+                             # about critically, only 2 x 10^5 held all three probe stems (materials/squash.py, docs/herb_physics.md)
+squash_damping: 80.0         # N s/m: critical for a plate (8 g) on that spring, 2 sqrt(k m): a plate does not bounce on a stem
 rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
 identical_strands: true      # SPEC 3
 seed: 0

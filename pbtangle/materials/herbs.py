@@ -43,6 +43,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import MM, require
 from pbtangle.materials.friction import check_pair, item_surface
+from pbtangle.materials.squash import check_squash
 from pbtangle.sim import soft
 
 MAX_LINKS = 127  # PyBullet multibody limit (MAX_DEGREE_OF_FREEDOM 128)
@@ -134,6 +135,8 @@ class HerbMaterial:
     joint_damping: float = 0.5  # fraction of a joint's velocity removed per step (motor velocity gain)
     friction: float = 0.4  # strand on strand
     plate_friction: float = 0.4  # strand on the aluminium plates
+    squash_stiffness: float | None = None  # N/m: how hard a strand gives under a plate (materials/squash.py); None: rigid plates
+    squash_damping: float | None = None  # N s/m, with it
     rolling_friction: float = 1e-5  # m: Bullet's rolling resistance (times the other surface's friction); 0: a round stem rolls for ever
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
@@ -201,6 +204,7 @@ class HerbMaterial:
         require(0 < self.joint_spring_back <= 1, "material.joint_spring_back", "must be in (0, 1]")
         require(0 <= self.joint_damping <= 1, "material.joint_damping", "must be in [0, 1]")
         check_pair(self.friction, self.plate_friction)
+        check_squash(self.squash_stiffness, self.squash_damping)
         require(self.rolling_friction >= 0, "material.rolling_friction", "must be >= 0 m")
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 

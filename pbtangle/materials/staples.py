@@ -18,6 +18,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from pbtangle.config import MM, require
 from pbtangle.materials.friction import check_pair, item_surface
+from pbtangle.materials.squash import check_squash
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,8 @@ class StapleMaterial:
     pile_mass: float = 60.0  # g
     friction: float = 0.5  # staple on staple (steel-steel), HARDWARE.md EST 0.4-0.6 kinetic
     plate_friction: float = 0.45  # staple on the aluminium plates (EST: steel-aluminium ~0.45 kinetic)
+    squash_stiffness: float | None = None  # N/m (materials/squash.py); None: steel wire gives nothing at the servo's force
+    squash_damping: float | None = None  # N s/m, with it
     restitution: float = 0.0
     bulk_packing: float = 0.1  # solid fraction of a loose staple pile, for the fit-in-box check
 
@@ -54,6 +57,7 @@ class StapleMaterial:
         require(self.density > 0, "material.density", "must be positive")
         require(self.pile_mass > 0, "material.pile_mass", f"{self.pile_mass} g must be positive")
         check_pair(self.friction, self.plate_friction)
+        check_squash(self.squash_stiffness, self.squash_damping)
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 
     # --- geometry ---------------------------------------------------------------------

@@ -183,10 +183,11 @@ class Robot:
 
     # --- control ----------------------------------------------------------------------
 
-    def set_plate_friction(self, value: float) -> None:
-        """Per-body friction of both plates (see :mod:`pbtangle.materials.friction`)."""
+    def set_plate_surface(self, friction: float, squash_stiffness: float | None, squash_damping: float | None) -> None:
+        """Per-body friction of both plates, and the item's squash in their contacts (:mod:`pbtangle.materials.squash`; None: rigid)."""
+        squash = {} if squash_stiffness is None else {"contactStiffness": squash_stiffness, "contactDamping": squash_damping}
         for j in self.plate_joints:
-            self.client.changeDynamics(self.body, j, lateralFriction=value)
+            self.client.changeDynamics(self.body, j, lateralFriction=friction, **squash)
 
     def reset(self, q: np.ndarray, aperture: float) -> None:
         """Place the arm and plates kinematically (a free-space move) and hold them there."""
