@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ from pbtangle.trial import HOLD_PENETRATION_BOUND, between_plates, lifted_items,
 
 SMALL_BOX = SceneConfig(name="small_box", box_inner=[40.0, 40.0, 20.0])
 STAPLES = StapleMaterial(pile_mass=3.0)
+ALONG_Y = [-0.7071068, 0.0, 0.0, 0.7071068]  # a strand's stem (+z) along world y
 RUN = RunConfig(scene=SMALL_BOX, robot=RobotConfig(name="sawyer_actobotics"), sim=SimConfig(), gripper=GripperConfig(aperture=30.0))
 
 
@@ -47,6 +49,18 @@ def centre_pick(st, pile: Pile, rng: np.random.Generator, seed: int):
         RUN, st.robot, pile, FixedPoint().plan(None, context), scale, rng, experiment="test", trial=0, seed=seed,
         material=STAPLES, strategy_name="fp", discard_empty=True,
     )
+
+
+def stem_under_plates(client, strand: int, y: float, plates: PlateGeometry) -> float:
+    """x at which to aim the plates (opening along x) so they close on the stem where it crosses ``y``.
+
+    Every link frame of a strand lies on its stem (a protrusion's at its root): the mean x of
+    those within a plate width of ``y``.
+    """
+    frames = np.array([client.getLinkState(strand, j, computeForwardKinematics=True)[4] for j in range(client.getNumJoints(strand))])
+    under = frames[np.abs(frames[:, 1] - y) <= 0.5 * plates.width]
+    assert len(under) > 0
+    return float(under[:, 0].mean())
 
 
 def test_pick_lifts_whole_staples_and_weighs_exactly_them(picked):
@@ -173,17 +187,13 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         container, client = st.scene.container, st.world.client
         x, y, floor = container.centre[0], container.centre[1], container.floor_z
         reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
-        along_y, along_x = [-0.7071068, 0.0, 0.0, 0.7071068], [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along +y, along x
+        along_x = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
         # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
         poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.065, floor + 3 * reach + 0.001]])
-        gripped, carried = herb.create_items(client, poses, np.array([along_y, along_x]))
+        gripped, carried = herb.create_items(client, poses, np.array([ALONG_Y, along_x]))
         pile = Pile(st.world, container, [gripped, carried], herb.item_masses(2))
         pile.follow_retiming(herb)
         assert pile.settle(run.sim).settled
-        # Every link frame of a strand lies on its stem (a protrusion's at its root): aim at those under the plates.
-        frames = np.array([client.getLinkState(gripped, j, computeForwardKinematics=True)[4] for j in range(client.getNumJoints(gripped))])
-        under = frames[np.abs(frames[:, 1] - y) <= 0.5 * st.robot.plates.width]
-        assert len(under) > 0
         touches = []
         stepping = st.robot.step
 
@@ -193,7 +203,7 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
 
         st.robot.step = step
         scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
-        plan = PickPlan(x=float(under[:, 0].mean()), y=y, yaw=0.0, aperture=0.020)
+        plan = PickPlan(x=stem_under_plates(client, gripped, y, st.robot.plates), y=y, yaw=0.0, aperture=0.020)
         record = run_pick(
             run, st.robot, pile, plan, scale, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
@@ -206,11 +216,37 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         assert record.true_mass_g == pytest.approx(2 * herb.strand_mass)
 
 
+def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose_config):
+    """One plastic strand lies on the area; the plates come down across its stem at 30 deg to
+    its normal, the tips to the area, and close on it there.  With rigid plates this pick blew
+    up (10.7 m/s at the reading, 2.9 mm into a plate, the strand off the area); with the stem's
+    squash (materials/squash.py) it lifts the strand, held about 0.1 mm deep at the reading
+    (0.103 mm measured at the 160 mm lift; the trial allows 0.24 mm).
+    """
+    overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
+    run = resolve(compose_config(overrides))
+    herb = build(run.material)
+    with stage(run) as st:
+        container, client = st.scene.container, st.world.client
+        x, y = container.centre[0], container.centre[1]
+        strand = herb.create_items(client, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), np.array([ALONG_Y]))[0]
+        pile = Pile(st.world, container, [strand], herb.item_masses(1))
+        pile.follow_retiming(herb)
+        assert pile.settle(run.sim).settled
+        plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(30), aperture=0.020)
+        record = run_pick(
+            run, st.robot, pile, plan, ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6), np.random.default_rng(0),
+            experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
+        )
+    assert record.valid, record.invalid_reason
+    assert (record.n_lifted, record.n_between) == (1, 1)
+
+
 def test_a_strand_is_between_the_plates_when_any_of_its_links_is(compose_config):
     herb = build(resolve(compose_config(["material=plastic_herb_bare"])).material)
     with stage(RUN) as st:
         st.robot.move_above(0.65, 0.0, 0.85, 0.0, 0.04)
-        along_y = np.array([[-0.7071068, 0.0, 0.0, 0.7071068]])  # the stem (+z) along world y, across the plate width
+        along_y = np.array([ALONG_Y])  # across the plate width
         reaching = herb.create_items(st.world.client, np.array([[0.65, 0.05, 0.86]]), along_y)[0]  # 10 mm above the tips; base 50 mm out, stem reaches in
         beside = herb.create_items(st.world.client, np.array([[0.65, 0.09, 0.86]]), along_y)[0]  # wholly beyond the plates
         assert between_plates(st.robot, [reaching, beside]) == {reaching}
