@@ -5,9 +5,11 @@ its weight.  Between rigid plates Bullet's iterative solver cannot balance that:
 pressed on the floor, or doubled over between the plates, is shot out at 10-20 m/s
 (docs/herb_physics.md).  Stems are soft (PVC, plant tissue) and give under a plate like
 a stiff spring.  Declared as the plates' contact stiffness and damping, every plate
-contact becomes a spring and damper that Bullet integrates implicitly; the solver then
-converges on it, and the overlap under a squeeze F is the squash: F / stiffness at each contact
-point (a link lying along a plate touches it at one or two), beyond Bullet's 0.01 mm.
+contact becomes a spring and damper that Bullet integrates implicitly, and the overlap
+under a steady squeeze F is the squash: F / stiffness at each contact point (a link lying
+along a plate touches it at one or two), beyond Bullet's 0.01 mm.  It does not cure a
+bundle of links doubled up between the plates: their contacts with each other stay rigid,
+and the unconverged overlap then shows at the soft plate contact.
 Steel wire gives nothing measurable at these forces: staples declare none (rigid plates).
 """
 
