@@ -20,6 +20,7 @@ from pbtangle.trial import HOLD_PENETRATION_BOUND, between_plates, lifted_items,
 SMALL_BOX = SceneConfig(name="small_box", box_inner=[40.0, 40.0, 20.0])
 STAPLES = StapleMaterial(pile_mass=3.0)
 ALONG_Y = [-0.7071068, 0.0, 0.0, 0.7071068]  # a strand's stem (+z) along world y
+EXACT_SCALE = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)  # weighs the true mass
 RUN = RunConfig(scene=SMALL_BOX, robot=RobotConfig(name="sawyer_actobotics"), sim=SimConfig(), gripper=GripperConfig(aperture=30.0))
 
 
@@ -44,11 +45,19 @@ def centre_pick(st, pile: Pile, rng: np.random.Generator, seed: int):
     """FP at the centre of the small box, weighed by an exact scale."""
     centre = st.scene.container.centre
     context = PickContext((centre[0], centre[1]), (0.04, 0.04), RUN.gripper.aperture_m, st.robot.plates.max_aperture, rng)
-    scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
     return run_pick(
-        RUN, st.robot, pile, FixedPoint().plan(None, context), scale, rng, experiment="test", trial=0, seed=seed,
+        RUN, st.robot, pile, FixedPoint().plan(None, context), EXACT_SCALE, rng, experiment="test", trial=0, seed=seed,
         material=STAPLES, strategy_name="fp", discard_empty=True,
     )
+
+
+def settled_strands(st, run, herb, positions: np.ndarray, orientations: list) -> Pile:
+    """Strands placed by hand in the stage's container, settled into a pile of their own."""
+    bodies = herb.create_items(st.world.client, positions, np.array(orientations))
+    pile = Pile(st.world, st.scene.container, bodies, herb.item_masses(len(bodies)))
+    pile.follow_retiming(herb)
+    assert pile.settle(run.sim).settled
+    return pile
 
 
 def stem_under_plates(client, strand: int, y: float, plates: PlateGeometry) -> float:
@@ -190,10 +199,8 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         along_x = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
         # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
         poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.065, floor + 3 * reach + 0.001]])
-        gripped, carried = herb.create_items(client, poses, np.array([ALONG_Y, along_x]))
-        pile = Pile(st.world, container, [gripped, carried], herb.item_masses(2))
-        pile.follow_retiming(herb)
-        assert pile.settle(run.sim).settled
+        pile = settled_strands(st, run, herb, poses, [ALONG_Y, along_x])
+        gripped, carried = pile.bodies
         touches = []
         stepping = st.robot.step
 
@@ -202,10 +209,9 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
             touches.extend(cp for cp in client.getContactPoints(bodyA=st.robot.body, bodyB=carried) if cp[3] in st.robot.plate_joints)
 
         st.robot.step = step
-        scale = ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6)
         plan = PickPlan(x=stem_under_plates(client, gripped, y, st.robot.plates), y=y, yaw=0.0, aperture=0.020)
         record = run_pick(
-            run, st.robot, pile, plan, scale, np.random.default_rng(0),
+            run, st.robot, pile, plan, EXACT_SCALE, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
         )
         assert touches == []
@@ -229,13 +235,11 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
     with stage(run) as st:
         container, client = st.scene.container, st.world.client
         x, y = container.centre[0], container.centre[1]
-        strand = herb.create_items(client, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), np.array([ALONG_Y]))[0]
-        pile = Pile(st.world, container, [strand], herb.item_masses(1))
-        pile.follow_retiming(herb)
-        assert pile.settle(run.sim).settled
+        pile = settled_strands(st, run, herb, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), [ALONG_Y])
+        (strand,) = pile.bodies
         plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(30), aperture=0.020)
         record = run_pick(
-            run, st.robot, pile, plan, ScaleModel(capacity=10000, error=0.0, noise=0.0, resolution=1e-6), np.random.default_rng(0),
+            run, st.robot, pile, plan, EXACT_SCALE, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
         )
     assert record.valid, record.invalid_reason

@@ -184,7 +184,10 @@ class Robot:
     # --- control ----------------------------------------------------------------------
 
     def set_plate_surface(self, friction: float, squash_stiffness: float | None, squash_damping: float | None) -> None:
-        """Per-body friction of both plates, and the item's squash in their contacts (:mod:`pbtangle.materials.squash`; None: rigid)."""
+        """Per-body friction of both plates, and the item's squash in their contacts (:mod:`pbtangle.materials.squash`).
+
+        A squash of None leaves the plates' contacts as they are: rigid, as loaded (one robot serves one material).
+        """
         squash = {} if squash_stiffness is None else {"contactStiffness": squash_stiffness, "contactDamping": squash_damping}
         for j in self.plate_joints:
             self.client.changeDynamics(self.body, j, lateralFriction=friction, **squash)
