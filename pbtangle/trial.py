@@ -241,7 +241,7 @@ def run_pick(
             robot.open_to(plan.spread_width, after=after)
         engaged = len(between_plates(robot, pile.bodies))
         phases.append(time.perf_counter())
-        robot.close(pile.bodies, after=after)
+        robot.close(after=after)
         wrist_give = robot.wrist_give()
         final_aperture = robot.aperture()
         phases.append(time.perf_counter())

@@ -173,21 +173,24 @@ def test_only_items_beyond_the_plates_reach_and_margin_rest():
 
 def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):
     """Strand A lies along y with its stem tip under the plates; strand B lies across A
-    65 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
-    stem lies 45 mm beyond its side, B's protrusions ~30 mm).  Only A is gripped, 25 mm
+    60 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
+    stem lies 40 mm beyond its side, B's protrusions ~30 mm).  Only A is gripped, 25 mm
     from its tip: the plates never touch B, and at the reading nothing of the robot
-    does (measured: nothing of it ever did; at the reading B is ~19 mm from it).  B comes
-    up hooked on A's protrusions, and the record counts it as entangled, not between.
+    does.  B comes up hooked on A's protrusions, and the record counts it as entangled,
+    not between.
 
     The scene is built for that: gripped near its tip, A's long rest trails away from
     the hand, and its protrusions (45 deg towards the tip) point back at the hand, so
     as A comes up they lean upwards where B lies and catch it rather than let it slide
-    off A's free end (with A turned the other way round B slid off).  A droops under
-    its own weight and B hangs below it, down to ~75 mm under the plate tips: the mass
-    is read 100 mm above the pile top (``robot.lift_height=100``: enough here, and cheaper to
-    step than the herbs' 160; the staples' 40 would leave B within the hanging clearance of
-    the pile top, so that it would not count as lifted).  The plates are aimed at A's stem
-    where it settled under them.
+    off A's free end (with A turned the other way round B slid off).  A hook is a
+    knife-edge, and this scene shows that one can happen, not how often: under the
+    servo's speed-force line, B laid 65 mm from the grip (carried under the servo
+    before), or shifted 10 mm along its own length either way, slid off A (probes).
+    A droops under its own weight and B hangs below it, down to ~75 mm under the plate
+    tips: the mass is read 100 mm above the pile top (``robot.lift_height=100``: enough
+    here, and cheaper to step than the herbs' 160; the staples' 40 would leave B within
+    the hanging clearance of the pile top, so that it would not count as lifted).  The
+    plates are aimed at A's stem where it settled under them.
     """
     overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
     run = resolve(compose_config(overrides))
@@ -198,7 +201,7 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
         along_x = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
         # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
-        poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.065, floor + 3 * reach + 0.001]])
+        poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.060, floor + 3 * reach + 0.001]])
         pile = settled_strands(st, run, herb, poses, [ALONG_Y, along_x])
         gripped, carried = pile.bodies
         touches = []

@@ -20,7 +20,7 @@ import yourdfpy
 from pybullet import POSITION_CONTROL, VELOCITY_CONTROL, WORLD_FRAME
 from pybullet_utils.bullet_client import BulletClient
 
-from pbtangle.config import GripperConfig, RobotConfig
+from pbtangle.config import ConfigError, GripperConfig, RobotConfig
 from pbtangle.sim.assets import WRIST_JOINT, mounted_robot_urdf, resource_dir
 from pbtangle.sim.world import World
 
@@ -110,7 +110,7 @@ class Robot:
         self.tool = links[TOOL_LINK]
         self.plate_axes = [np.array(self.client.getJointInfo(self.body, j)[13]) for j in self.plate_joints]
         self.squeezing = False
-        self.held_items: frozenset[int] = frozenset()
+        self._check_grip_step()
         self.arm_lower = np.array([self.client.getJointInfo(self.body, j)[8] for j in self.arm])
         self.arm_upper = np.array([self.client.getJointInfo(self.body, j)[9] for j in self.arm])
         self.arm_effort = [self.client.getJointInfo(self.body, j)[10] for j in self.arm]
@@ -124,6 +124,24 @@ class Robot:
         self._external_force = self.client.applyExternalForce
         world.retimed.append(self._command_holds)
         self.reset(self.q, self.plates.max_aperture)
+
+    def _check_grip_step(self) -> None:
+        """Refuse a grip step the servo's speed-force line cannot follow.
+
+        The servo's force is worked out from the plate's speed before each step, so the
+        step must stay below twice the time a free plate takes to reach the servo's speed
+        (plate mass x no-load speed / stall force), or the plate's speed swings ever wider
+        about the no-load speed (explicit Euler on the line).
+        """
+        plate_mass = self.client.getDynamicsInfo(self.body, self.plate_joints[0])[0]
+        tau = plate_mass * self.gripper.plate_speed / (0.5 * self.gripper.squeeze_force)
+        grip_step = self.world.settings.time_step / self.world.settings.grip_substeps
+        if grip_step >= 2.0 * tau:
+            raise ConfigError(
+                f"sim.grip_substeps: a grip step of {grip_step * 1e3:.3f} ms is too long for the servo, whose plates "
+                f"reach speed in {tau * 1e3:.3f} ms (gripper.squeeze_force {self.gripper.squeeze_force} N); "
+                f"the step must be under {2e3 * tau:.3f} ms: raise sim.grip_substeps"
+            )
 
     # --- kinematics -------------------------------------------------------------------
 
@@ -307,40 +325,39 @@ class Robot:
     def _servo_tick(self) -> None:
         """One step of the closing servo (called before every physics step while squeezing).
 
-        A plate moving freely is driven at the servo's speed.  A plate that touches
-        an item and has slowed below that speed is stalled: its motor lets go and the
-        servo's stall force is applied to it as an external force, which the solver
-        meets in full within one step.  A force-limited joint motor cannot do this:
-        its impulse grows only iteration by iteration, so it either under-delivers or
-        overshoots into the wire (PHYSICS-NOTES.md).
+        A DC servo's force falls linearly with its speed (its torque-speed line): the stall
+        force at rest, nothing at the no-load speed, a brake beyond it.  Each plate gets
+        that force for its own closing speed as an external force, which the solver meets
+        within the step; a force-limited joint motor cannot do this, its impulse grows only
+        iteration by iteration, so it under-delivers or overshoots into the wire
+        (PHYSICS-NOTES.md).  The line needs no switch between driving and stalled: the
+        switch it replaced flipped a plate between its full and twice its speed from one
+        step to the next on a stem pressed on the area, and shot the stem out
+        (docs/herb_physics.md, "The servo's speed-force line").
         """
-        force = 0.5 * self.gripper.squeeze_force
-        speed = self.gripper.plate_speed
+        stall = 0.5 * self.gripper.squeeze_force
+        no_load = self.gripper.plate_speed
         _, rotation = self.tool_pose()
-        for j, axis, points in zip(self.plate_joints, self.plate_axes, self.contacts_by_plate()):
+        for j, axis in zip(self.plate_joints, self.plate_axes):
             closing_speed = -self._joint_state(self.body, j)[1]
-            touching = any(cp[2] in self.held_items for cp in points)
-            if touching and closing_speed < speed:
-                self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)
-                where = self._link_state(self.body, j, computeForwardKinematics=True)[0]
-                direction = -(rotation @ axis)
-                self._external_force(self.body, j, (force * direction).tolist(), where, WORLD_FRAME)
-            else:
-                self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=-speed, force=force)
+            push = stall * min(1.0, max(-1.0, 1.0 - closing_speed / no_load))
+            where = self._link_state(self.body, j, computeForwardKinematics=True)[0]
+            self._external_force(self.body, j, (-push * (rotation @ axis)).tolist(), where, WORLD_FRAME)
 
     def step(self, steps: int, after=None) -> None:
         """Advance the world with the robot's controllers running (the servo while squeezing)."""
         self.world.step(steps, before=self._servo_tick if self.squeezing else None, after=after)
 
-    def close(self, items, after=None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
-        """Close like the hobby servo: at its speed until the plates stall on the ``items`` they hold.
+    def close(self, after=None, stall_time: float = 0.03, max_time: float = 0.6) -> None:
+        """Close like the hobby servo, along its speed-force line, until the plates stall on what they hold.
 
         The plates have stalled when the aperture has changed by less than 0.05 mm over
         ``stall_time``.  The servo keeps squeezing afterwards, through the lift, as the
         real servo holds its stall torque; :meth:`open_to` ends it.
         """
         self.squeezing = True
-        self.held_items = frozenset(items)
+        for j in self.plate_joints:
+            self._joint_motor(self.body, j, VELOCITY_CONTROL, targetVelocity=0.0, force=0.0)  # the servo's force drives them
         window = self.world.steps_for(stall_time)
         history = deque([self.aperture()], maxlen=window + 1)
         for _ in range(self.world.steps_for(max_time)):

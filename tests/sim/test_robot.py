@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from pbtangle.config import GripperConfig, RobotConfig, SimConfig
+from pbtangle.config import ConfigError, GripperConfig, RobotConfig, SimConfig
 from pbtangle.sim.client import physics_client
 from pbtangle.sim.robot import PlateGeometry, Robot, travel_fractions
 from pbtangle.sim.world import World
@@ -91,6 +91,35 @@ def test_the_sprung_mount_gives_instead_of_pressing_harder_than_the_limit(refine
         arm.step(world.steps_for(0.1))
         assert arm.wrist_give() == pytest.approx(0.0, abs=1e-5)
         assert arm.tool_pose()[0][2] == pytest.approx(top + 0.01, abs=2e-4)
+
+
+def test_the_servo_closes_at_its_no_load_speed_and_stalls_with_its_stall_force(robot):
+    """Along the speed-force line: free plates close at the servo's speed; on a rigid block each presses the stall force."""
+    client, world, gripper = robot.client, robot.world, robot.gripper
+    robot.move_above(0.65, 0.0, 0.90, 0.0, 0.06)
+    cube = client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.01] * 3)
+    block = client.createMultiBody(0, cube, basePosition=[0.65, 0.0, 0.92])
+    speeds = []
+    try:
+        with world.refined(world.settings.grip_refinement):
+            robot.close(after=lambda: speeds.append([-client.getJointState(robot.body, j)[1] for j in robot.plate_joints]))
+            robot.step(world.steps_for(0.05))
+            forces = robot.plate_normal_force()
+            aperture = robot.aperture()
+        robot.open_to(0.06)
+    finally:
+        client.removeBody(block)
+    speeds = np.array(speeds)
+    assert speeds.max() <= gripper.plate_speed * 1.01  # the line brakes a plate beyond the no-load speed
+    assert np.median(speeds[: len(speeds) // 2]) == pytest.approx(gripper.plate_speed, rel=0.02)
+    assert aperture == pytest.approx(0.020, abs=1e-4)
+    assert forces == pytest.approx([0.5 * gripper.squeeze_force] * 2, rel=0.02)
+
+
+def test_a_grip_step_too_long_for_the_servo_is_refused():
+    sim = SimConfig(grip_substeps=1)
+    with physics_client(sim) as client, pytest.raises(ConfigError, match="sim.grip_substeps"):
+        Robot(World(client, sim), RobotConfig(name="sawyer_actobotics"), GripperConfig())
 
 
 @pytest.mark.parametrize("distance", [0.045, 0.004, 1e-4])
