@@ -230,7 +230,8 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
     its normal, the tips to the area, and close on it there.  With rigid plates this pick blew
     up (10.7 m/s at the reading, 2.9 mm into a plate, the strand off the area); with the stem's
     squash (materials/squash.py) it lifts the strand, held about 0.1 mm deep at the reading
-    (0.103 mm measured at the 160 mm lift; the trial allows 0.24 mm).
+    (at the 160 mm lift: 0.103 mm under the servo's old drive-or-stall switch, 0.123 mm under
+    its speed-force line; the trial allows 0.24 mm).
     """
     overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
     run = resolve(compose_config(overrides))
