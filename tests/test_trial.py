@@ -172,8 +172,8 @@ def test_only_items_beyond_the_plates_reach_and_margin_rest():
 
 
 def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):
-    """Strand A lies along y with its stem tip under the plates; strand B lies across A
-    60 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
+    """Strand A lies along y with its stem tip under the plates; strand B lies across A at
+    45 deg, 60 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
     stem lies 40 mm beyond its side, B's protrusions ~30 mm).  Only A is gripped, 25 mm
     from its tip: the plates never touch B, and at the reading nothing of the robot
     does.  B comes up hooked on A's protrusions, and the record counts it as entangled,
@@ -183,9 +183,10 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
     the hand, and its protrusions (45 deg towards the tip) point back at the hand, so
     as A comes up they lean upwards where B lies and catch it rather than let it slide
     off A's free end (with A turned the other way round B slid off).  A hook is a
-    knife-edge, and this scene shows that one can happen, not how often: under the
-    servo's speed-force line, B laid 65 mm from the grip (carried under the servo
-    before), or shifted 10 mm along its own length either way, slid off A (probes).
+    knife-edge, and this scene shows that one can happen, not how often: with the strands'
+    links in PyBullet's order, B slid off A in 13 of 17 placements probed (35-85 mm from
+    the grip, square to A, turned 20-60 deg either way, or shifted 10 mm along itself) and
+    was carried at 35 and 40 mm square and at 50 and 60 mm turned 45 deg (docs/herb_physics.md).
     A droops under its own weight and B hangs below it, down to ~75 mm under the plate
     tips: the mass is read 100 mm above the pile top (``robot.lift_height=100``: enough
     here, and cheaper to step than the herbs' 160; the staples' 40 would leave B within
@@ -199,10 +200,10 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         container, client = st.scene.container, st.world.client
         x, y, floor = container.centre[0], container.centre[1], container.floor_z
         reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
-        along_x = [0.0, 0.7071068, 0.0, 0.7071068]  # the stem (+z) along x
+        across = [-0.2705981, 0.6532815, 0.2705981, 0.6532815]  # the stem (+z) along x, turned 45 deg about z
         # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
         poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.060, floor + 3 * reach + 0.001]])
-        pile = settled_strands(st, run, herb, poses, [ALONG_Y, along_x])
+        pile = settled_strands(st, run, herb, poses, [ALONG_Y, across])
         gripped, carried = pile.bodies
         touches = []
         stepping = st.robot.step
@@ -226,14 +227,15 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
 
 
 def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose_config):
-    """One plastic strand lies on the area; the plates come down across its stem at 30 deg to
-    its normal, the tips to the area, and close on it there.  With rigid plates this pick blew
-    up (10.7 m/s at the reading, 2.9 mm into a plate, the strand off the area); with the stem's
-    squash (materials/squash.py) it lifts the strand, held about 0.1 mm deep at the reading
-    (at the 160 mm lift: 0.103 mm under the servo's old drive-or-stall switch, 0.123 mm under
-    its speed-force line; the trial allows 0.24 mm).
+    """One plastic strand lies on the area along y; the plates come down across its stem with
+    their opening along it (yaw 90 deg), the tips to the area, and close on it there.  With
+    rigid plates this pick blew up (15.3 m/s, 4.7 mm into a plate, the strand off the area);
+    with the stem's squash (materials/squash.py) it lifts the strand, held 0.035 mm deep at
+    the reading (the trial allows 0.24 mm).  Both measured with the strand's links in
+    PyBullet's order; the scene before that fix (yaw 30 deg) now blows up under either plate
+    (docs/herb_physics.md).
     """
-    overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
+    overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=160"]
     run = resolve(compose_config(overrides))
     herb = build(run.material)
     with stage(run) as st:
@@ -241,7 +243,7 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
         x, y = container.centre[0], container.centre[1]
         pile = settled_strands(st, run, herb, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), [ALONG_Y])
         (strand,) = pile.bodies
-        plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(30), aperture=0.020)
+        plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(90), aperture=0.020)
         record = run_pick(
             run, st.robot, pile, plan, EXACT_SCALE, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,

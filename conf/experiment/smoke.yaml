@@ -20,6 +20,7 @@ experiment:
     - scene.vibration_sim_time=0.05
     - robot.lower_speed=0.05   # the pipeline, not a measurement: herb descents at the default 2 cm/s cost ~40 % of CI
     - robot.lift_height=40     # likewise: the herbs' 160 mm lift was 49 of a 77 s herb trial (28 of 52 at 40 mm)
+    - sim.grip_solver_iterations=100  # likewise: herbs grip at 300 (conf/sim/herbs.yaml); a 1.5 g pick took 0.43 times as long at 100
 trials_scale: 0.01
 sweep_limit: 2
 models_dir: ${hydra:runtime.output_dir}/models

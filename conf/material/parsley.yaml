@@ -23,6 +23,8 @@ protrusion_angle: 45.0       # deg from the stem towards its tip, EST
 leaf_shape: blade
 protrusion_width: 15.0       # mm along the stem, EST
 protrusion_thickness: 0.5    # mm, EST: real blades are ~0.3 mm; thicker for robust contact at 1 ms steps
+blade_margin: 0.05           # mm: Bullet's collision margin on a blade; its 1 mm default turns a blade thinner than 2 mm
+                             # inside out, and stems then touch it across gaps (materials/herbs.py set_margin)
 stem_stiffness: 38.0         # N mm^2, EST: as wild rocket
 protrusion_stiffness: 1.6    # N mm^2, EST: leaf E ~ 10 MPa x I(15 x 0.5 mm blade) = 0.16 mm^4
 joint_give: 6.0              # deg, EST: as plastic_herb

@@ -23,6 +23,8 @@ protrusion_angle: 60.0       # deg from the midrib towards the tip, EST
 leaf_shape: blade
 protrusion_width: 6.0        # mm along the midrib, EST
 protrusion_thickness: 0.5    # mm, EST: real blades are ~0.3 mm; thicker for robust contact at 1 ms steps
+blade_margin: 0.05           # mm: Bullet's collision margin on a blade; its 1 mm default turns a blade thinner than 2 mm
+                             # inside out, and stems then touch it across gaps (materials/herbs.py set_margin)
 stem_stiffness: 38.0         # N mm^2, EST: fresh stem E ~ 20 MPa x I(2.5 mm rod) = 1.9 mm^4
 protrusion_stiffness: 0.6    # N mm^2, EST: leaf E ~ 10 MPa x I(6 x 0.5 mm blade) = 0.06 mm^4
 joint_give: 6.0              # deg, EST: as plastic_herb

@@ -35,7 +35,7 @@ weigh with rigid leaves, so a strand's mass is the same either way.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -71,7 +71,7 @@ class Strand:
 class Link:
     """One link of a strand's multibody, in the units and frames ``createMultiBody`` takes."""
 
-    parent: int  # PyBullet link index of the parent (-1: the base)
+    parent: int  # index of the parent in its link list (-1: the base); PyBullet's in body_links' order
     position: tuple[float, float, float]  # joint position in the parent's link frame
     orientation: tuple[float, float, float, float]  # of the link frame in the parent's (xyzw)
     axis: tuple[float, float, float]  # revolute axis in the link frame
@@ -81,6 +81,46 @@ class Link:
     volume: float  # m^3, for the mass split
     stiffness: float  # N m, the motor's force limit
     beside: tuple[int, ...] = ()  # link indices it must not collide with (they touch at rest)
+
+
+def depth_first(links: list[Link]) -> list[Link]:
+    """``links`` (parents by list index, -1 the base) in the order PyBullet numbers them.
+
+    ``createMultiBody`` numbers a body's links depth first from the base, children in the
+    order given, whatever order they come in.  Joint motors and collision filters are set
+    by link index, so a list in any other order sets them on the wrong links (in stem-first
+    order, a wild rocket strand's lower stem joints held with a lobe's stiffness and three
+    lobes with the stem's; docs/herb_physics.md).
+    """
+    children: dict[int, list[int]] = {index: [] for index in range(-1, len(links))}
+    for index, link in enumerate(links):
+        children[link.parent].append(index)
+    order, stack = [], children[-1][::-1]
+    while stack:
+        index = stack.pop()
+        order.append(index)
+        stack.extend(children[index][::-1])
+    number = {old: new for new, old in enumerate(order)} | {-1: -1}
+    return [
+        replace(links[old], parent=number[links[old].parent], beside=tuple(number[b] for b in links[old].beside))
+        for old in order
+    ]
+
+
+def set_margin(client: BulletClient, shape: int, margin: float) -> None:
+    """Give a collision shape the margin ``margin`` (m) for every body that uses it.
+
+    Bullet shrinks a box by its margin (PyBullet's 1 mm) and pads it back out by the same
+    amount in convex contacts.  A box thinner than 2 mm then turns inside out, and a
+    capsule reports contacts with it where there is a gap: with 0.5 mm blades, 90 % of the
+    stem contacts made across gaps of 0 to 0.5 mm were phantoms, up to 1.36 mm deep
+    (measured; docs/herb_physics.md).  Box-box contacts are exact either way.  PyBullet
+    sets a margin only on a body's base shape, so a placeholder body carries the shape
+    for the moment it takes; the links that share the shape keep the margin.
+    """
+    holder = client.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape)
+    client.changeDynamics(holder, -1, collisionMargin=margin)
+    client.removeBody(holder)
 
 
 def truncated_normal(rng: np.random.Generator, mean: float, sd: float, size: int | None = None, low: float = -math.inf):
@@ -128,6 +168,7 @@ class HerbMaterial:
     leaf_shape: str = "capsule"  # capsule (a branchlet) or blade (a thin box)
     protrusion_width: float = 6.0  # mm: blade width along the stem (blades only)
     protrusion_thickness: float = 1.2  # mm: blade thickness, or a capsule's diameter
+    blade_margin: float = 0.05  # mm: Bullet's collision margin on a blade (see :func:`set_margin`; blades only)
     stem_stiffness: float = 30.0  # N mm^2, flexural rigidity EI of the stem
     protrusion_stiffness: float = 5.0  # N mm^2, EI of a protrusion
     joint_give: float = 6.0  # deg: the bend at which a joint's motor reaches its force limit
@@ -173,6 +214,11 @@ class HerbMaterial:
             self.protrusion_width > 0 and self.protrusion_thickness > 0,
             "material.protrusion_thickness",
             "protrusion width and thickness must be positive",
+        )
+        require(
+            0 < self.blade_margin <= self.protrusion_thickness / 2,
+            "material.blade_margin",
+            f"{self.blade_margin} mm must be positive and at most half the blade's {self.protrusion_thickness} mm thickness",
         )
         require(
             self.protrusion_length_min > self.protrusion_thickness,
@@ -413,12 +459,17 @@ class HerbMaterial:
                 half = [self.protrusion_thickness * MM / 2, self.protrusion_width * MM / 2, part.length / 2]
                 geometry = {"shapeType": client.GEOM_BOX, "halfExtents": half}
                 visual = {"shapeType": client.GEOM_BOX, "halfExtents": half}
+                margin = self.blade_margin * MM
             else:
                 radius = self.stem_radius * MM if part.shape == "stem" else self.protrusion_thickness * MM / 2
                 geometry = {"shapeType": client.GEOM_CAPSULE, "radius": radius, "height": part.length - 2 * radius}
                 visual = {"shapeType": client.GEOM_CAPSULE, "radius": radius, "length": part.length - 2 * radius}
+                margin = None  # a capsule's margin is its radius: it is exact
+            collision = client.createCollisionShape(**geometry, collisionFramePosition=centre)
+            if margin is not None:
+                set_margin(client, collision, margin)
             shapes[key] = (
-                client.createCollisionShape(**geometry, collisionFramePosition=centre),
+                collision,
                 client.createVisualShape(**visual, visualFramePosition=centre, rgbaColor=[0.25, 0.6, 0.2, 1.0]),
             )
         return shapes[key]
@@ -426,7 +477,7 @@ class HerbMaterial:
     def _create_strand(self, client: BulletClient, strand: Strand, position, orientation, shapes: dict) -> int:
         parts = self.parts(strand)
         density = strand.mass / sum(p.volume for p in parts)
-        base, links = parts[0], self._rigid_links(parts)
+        base, links = parts[0], self.body_links(strand)
         leaves = [p for p in parts[1:] if p.shape != "stem"] if self.soft_leaves else []
         base_shape, base_visual = self._shape(client, base, shapes)
         link_shapes = [self._shape(client, p, shapes) for p in links]
@@ -458,12 +509,15 @@ class HerbMaterial:
         soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])
         return body
 
-    def _rigid_links(self, parts: list[Link]) -> list[Link]:
-        """The multibody links among a strand's ``parts``: all but the base, and but the leaves when they are soft.
+    def body_links(self, strand: Strand) -> list[Link]:
+        """The links of the strand's multibody in PyBullet's order: every part but the base,
+        and but the leaves when they are soft.
 
-        The protrusions come last, so without them the stem links keep their indices.
+        The stem links come first in :meth:`parts`, so without the leaves they keep their
+        indices (a soft leaf names its stem link by it).
         """
-        return [p for p in parts[1:] if p.shape == "stem"] if self.soft_leaves else parts[1:]
+        links = self.parts(strand)[1:]
+        return depth_first([p for p in links if p.shape == "stem"] if self.soft_leaves else links)
 
     def _command_stiffness(self, client: BulletClient, body: int, links: list[Link]) -> None:
         client.setJointMotorControlArray(
@@ -485,7 +539,7 @@ class HerbMaterial:
         """
         for body in bodies:
             index = int(client.getUserData(client.getUserDataId(body, STRAND_KEY)))
-            self._command_stiffness(client, body, self._rigid_links(self.parts(self.strand(index))))
+            self._command_stiffness(client, body, self.body_links(self.strand(index)))
 
     def _create_leaf(self, client: BulletClient, body: int, leaf: Link, density: float, stem_links: int) -> int:
         """A cloth patch where the blade ``leaf`` would be, its root row anchored to the stem link it grows from."""

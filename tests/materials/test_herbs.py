@@ -59,6 +59,23 @@ def test_configs_build_strands_that_rest_without_touching_themselves(material, n
 
 
 @pytest.mark.parametrize("name", HERBS)
+def test_each_link_index_is_the_link_the_model_lists_there(material, name):
+    """Motors and collision filters go by link index, and PyBullet numbers links depth first whatever order they are given in."""
+    herb = material(name)
+    with physics_client(SIM) as client:
+        (body,) = create(client, herb, 1)
+        links = herb.body_links(herb.strand(0))
+        assert len(links) == client.getNumJoints(body)
+        for index, link in enumerate(links):
+            info, (shape,) = client.getJointInfo(body, index), client.getCollisionShapeData(body, index)
+            assert (info[16], info[13]) == (link.parent, link.axis)
+            if link.shape == "blade":
+                assert (shape[2], shape[3][2]) == (client.GEOM_BOX, pytest.approx(link.length))
+            else:
+                assert (shape[2], shape[3][0]) == (client.GEOM_CAPSULE, pytest.approx(link.length - 2 * shape[3][1]))
+
+
+@pytest.mark.parametrize("name", HERBS)
 def test_herbs_take_their_pile_and_grip_settings_unless_the_command_line_says_otherwise(compose_config, name):
     herbs = resolve(compose_config([f"material={name}"])).sim  # conf/sim/herbs.yaml
     assert (herbs.solver_iterations, herbs.grip_erp_ramp, herbs.grip_solver_iterations) == (150, 0.025, 300)
@@ -217,6 +234,49 @@ def test_links_of_two_strands_collide(material):
         a, b = herb.create_items(client, np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.1]]), lying)
         client.performCollisionDetection()
         assert client.getContactPoints(a, b)
+
+
+def phantom_contacts(client, body: int, link: int, half: np.ndarray, centre: np.ndarray, radius: float, samples: int = 2000) -> tuple[int, int]:
+    """(capsule poses truly 0.05-0.5 mm clear of the box on ``body``'s ``link``, contacts Bullet reports at them)."""
+    capsule = client.createMultiBody(0.0, client.createCollisionShape(client.GEOM_CAPSULE, radius=radius, height=0.006))
+    rng = np.random.default_rng(0)
+    along = np.linspace(-0.003, 0.003, 200)
+    clear = touching = 0
+    for _ in range(samples):
+        state = client.getLinkState(body, link) if link >= 0 else client.getBasePositionAndOrientation(body)
+        frame = np.array(state[4] if link >= 0 else state[0]), np.array(client.getMatrixFromQuaternion(state[5] if link >= 0 else state[1])).reshape(3, 3)
+        offset = rng.uniform(-1, 1, 3) * (half + 0.002)
+        orientation = client.getQuaternionFromEuler(rng.uniform(-np.pi, np.pi, 3))
+        axis = np.array(client.getMatrixFromQuaternion(orientation)).reshape(3, 3)[:, 2]
+        position = frame[0] + frame[1] @ (centre + offset)
+        segment = (position + np.outer(along, axis) - frame[0]) @ frame[1] - centre  # in the box's frame
+        q = np.abs(segment) - half
+        gap = (np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)).min() - radius
+        if not 0.05 * MM <= gap <= 0.5 * MM:
+            continue
+        client.resetBasePositionAndOrientation(capsule, position.tolist(), orientation)
+        client.performCollisionDetection()
+        clear += 1
+        touching += any(cp[4] == link and cp[8] < 0 for cp in client.getContactPoints(capsule, body))
+        client.resetBasePositionAndOrientation(capsule, [0.0, 0.0, 5.0], [0.0, 0.0, 0.0, 1.0])
+        client.performCollisionDetection()  # forget the contact
+    client.removeBody(capsule)
+    return clear, touching
+
+
+def test_a_stem_clear_of_a_blade_does_not_touch_it(material):
+    """Bullet's 1 mm default margin turns a 0.5 mm box inside out (a plain one here: stems touch it across gaps); a blade's own margin keeps it a box."""
+    herb = material("wild_rocket")
+    half = np.array([herb.protrusion_thickness / 2, herb.protrusion_width / 2, 4.0]) * MM
+    with physics_client(SIM) as client:
+        plain = client.createMultiBody(0.001, client.createCollisionShape(client.GEOM_BOX, halfExtents=half.tolist()), basePosition=[0, 1, 1])
+        clear, touching = phantom_contacts(client, plain, -1, half, np.zeros(3), herb.stem_radius * MM)
+        assert clear > 200 and touching > 10
+        (body,) = create(client, herb, 1)
+        blade, part = next((index, link) for index, link in enumerate(herb.body_links(herb.strand(0))) if link.shape == "blade")
+        half = np.array([herb.protrusion_thickness / 2 * MM, herb.protrusion_width / 2 * MM, part.length / 2])
+        clear, touching = phantom_contacts(client, body, blade, half, np.array([0.0, 0.0, part.centre]), herb.stem_radius * MM)
+        assert clear > 200 and touching == 0
 
 
 def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
