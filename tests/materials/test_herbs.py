@@ -241,15 +241,15 @@ def phantom_contacts(client, body: int, link: int, half: np.ndarray, centre: np.
     capsule = client.createMultiBody(0.0, client.createCollisionShape(client.GEOM_CAPSULE, radius=radius, height=0.006))
     rng = np.random.default_rng(0)
     along = np.linspace(-0.003, 0.003, 200)
+    origin, turn = client.getLinkState(body, link)[4:6] if link >= 0 else client.getBasePositionAndOrientation(body)
+    origin, turn = np.array(origin), np.array(client.getMatrixFromQuaternion(turn)).reshape(3, 3)
     clear = touching = 0
     for _ in range(samples):
-        state = client.getLinkState(body, link) if link >= 0 else client.getBasePositionAndOrientation(body)
-        frame = np.array(state[4] if link >= 0 else state[0]), np.array(client.getMatrixFromQuaternion(state[5] if link >= 0 else state[1])).reshape(3, 3)
         offset = rng.uniform(-1, 1, 3) * (half + 0.002)
         orientation = client.getQuaternionFromEuler(rng.uniform(-np.pi, np.pi, 3))
         axis = np.array(client.getMatrixFromQuaternion(orientation)).reshape(3, 3)[:, 2]
-        position = frame[0] + frame[1] @ (centre + offset)
-        segment = (position + np.outer(along, axis) - frame[0]) @ frame[1] - centre  # in the box's frame
+        position = origin + turn @ (centre + offset)
+        segment = (position + np.outer(along, axis) - origin) @ turn - centre  # in the box's frame
         q = np.abs(segment) - half
         gap = (np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)).min() - radius
         if not 0.05 * MM <= gap <= 0.5 * MM:
