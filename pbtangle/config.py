@@ -58,6 +58,11 @@ class GripperConfig:
         """m/s of one plate, from the servo's full-stroke time."""
         return 0.5 * MAX_APERTURE_MM * MM / self.full_stroke_time
 
+    @property
+    def plate_force(self) -> float:
+        """N one plate presses with when stalled: half the squeeze (the jaws share it)."""
+        return 0.5 * self.squeeze_force
+
 
 @dataclass(frozen=True)
 class Refinement:

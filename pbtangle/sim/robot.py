@@ -134,7 +134,7 @@ class Robot:
         about the no-load speed (explicit Euler on the line).
         """
         plate_mass = self.client.getDynamicsInfo(self.body, self.plate_joints[0])[0]
-        tau = plate_mass * self.gripper.plate_speed / (0.5 * self.gripper.squeeze_force)
+        tau = plate_mass * self.gripper.plate_speed / self.gripper.plate_force
         grip_step = self.world.settings.time_step / self.world.settings.grip_substeps
         if grip_step >= 2.0 * tau:
             raise ConfigError(
@@ -218,7 +218,7 @@ class Robot:
         for j in self.plate_joints:
             self.client.resetJointState(self.body, j, 0.5 * aperture, 0.0)
         self.squeezing = False
-        self.plate_drive = (0.5 * aperture, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        self.plate_drive = (0.5 * aperture, self.gripper.plate_speed, self.gripper.plate_force)
         self._command_holds()  # commands the plates once (it used to be twice)
 
     def _command_holds(self) -> None:
@@ -335,7 +335,7 @@ class Robot:
         step to the next on a stem pressed on the area, and shot the stem out
         (docs/herb_physics.md, "The servo's speed-force line").
         """
-        stall = 0.5 * self.gripper.squeeze_force
+        stall = self.gripper.plate_force
         no_load = self.gripper.plate_speed
         _, rotation = self.tool_pose()
         for j, axis in zip(self.plate_joints, self.plate_axes):
@@ -370,5 +370,5 @@ class Robot:
         """Open the plates outward to ``aperture`` at the servo's speed (the spread, or a release)."""
         target = 0.5 * min(aperture, self.plates.max_aperture)
         distance = max(0.0, target - 0.5 * self.aperture())
-        self.drive_plates(target, self.gripper.plate_speed, 0.5 * self.gripper.squeeze_force)
+        self.drive_plates(target, self.gripper.plate_speed, self.gripper.plate_force)
         self.step(self.world.steps_for(distance / self.gripper.plate_speed + 0.02), after=after)

@@ -47,7 +47,7 @@ def test_ik_reaches_top_down_poses_across_the_area(robot, x, y, yaw):
 def test_commanded_aperture_is_reached_in_free_space(robot, aperture):
     robot.move_above(0.65, 0.0, 0.95, 0.0, 0.071)
     robot.open_to(0.071)
-    robot.drive_plates(aperture / 2, robot.gripper.plate_speed, 0.5 * robot.gripper.squeeze_force)
+    robot.drive_plates(aperture / 2, robot.gripper.plate_speed, robot.gripper.plate_force)
     robot.world.step(robot.world.steps_for(0.5))
     assert abs(robot.aperture() - aperture) < 0.5e-3
 
