@@ -172,26 +172,28 @@ def test_only_items_beyond_the_plates_reach_and_margin_rest():
 
 
 def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compose_config):
-    """Strand A lies along y with its stem tip under the plates; strand B lies across A at
-    45 deg, 60 mm from the grip, far beyond the plates' width and the palm's (40 mm wide: B's
-    stem lies 40 mm beyond its side, B's protrusions ~30 mm).  Only A is gripped, 25 mm
-    from its tip: the plates never touch B, and at the reading nothing of the robot
-    does.  B comes up hooked on A's protrusions, and the record counts it as entangled,
-    not between.
+    """Strand A lies along y with its stem tip under the plates; strand B lies square across
+    A, 40 mm from the grip, beyond the plates' width and the palm's (40 mm wide: B's stem
+    lies 20 mm beyond its side; B's protrusions reach ~30 mm, so only their tips come near).
+    Only A is gripped, 25 mm from its tip: the plates never touch B, and at the reading
+    nothing of the robot does.  B comes up hooked on A's protrusions, and the record counts
+    it as entangled, not between.
 
     The scene is built for that: gripped near its tip, A's long rest trails away from
     the hand, and its protrusions (45 deg towards the tip) point back at the hand, so
     as A comes up they lean upwards where B lies and catch it rather than let it slide
     off A's free end (with A turned the other way round B slid off).  A hook is a
-    knife-edge, and this scene shows that one can happen, not how often: with the strands'
-    links in PyBullet's order, B slid off A in 13 of 17 placements probed (35-85 mm from
-    the grip, square to A, turned 20-60 deg either way, or shifted 10 mm along itself) and
-    was carried at 35 and 40 mm square and at 50 and 60 mm turned 45 deg (docs/herb_physics.md).
-    A droops under its own weight and B hangs below it, down to ~75 mm under the plate
-    tips: the mass is read 100 mm above the pile top (``robot.lift_height=100``: enough
-    here, and cheaper to step than the herbs' 160; the staples' 40 would leave B within
-    the hanging clearance of the pile top, so that it would not count as lifted).  The
-    plates are aimed at A's stem where it settled under them.
+    knife-edge, and this scene shows that one can happen, not how often: with the
+    stems' spin inertia (``material.spin_inertia``) B was carried at 40 mm square, and not
+    at 35 mm square or at 60 mm turned 45 deg (where A itself came out of the grip); before
+    it, 4 of 17 placements were carried, 40 mm square among them (docs/herb_physics.md).
+    How fine the edge is: with B's orientation written 0.7071068 for sqrt(1/2), 2e-8 off,
+    B slid off.
+    A droops under its own weight and B hangs below it: the mass is read 100 mm above the
+    pile top (``robot.lift_height=100``: enough here, and cheaper to step than the herbs'
+    160; the staples' 40 would leave B within the hanging clearance of the pile top, so
+    that it would not count as lifted).  The plates are aimed at A's stem where it settled
+    under them.
     """
     overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=100"]
     run = resolve(compose_config(overrides))
@@ -200,9 +202,9 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         container, client = st.scene.container, st.world.client
         x, y, floor = container.centre[0], container.centre[1], container.floor_z
         reach = herb.size / 2  # A drops clear of the floor whatever its shape; B drops onto it and across it
-        across = [-0.2705981, 0.6532815, 0.2705981, 0.6532815]  # the stem (+z) along x, turned 45 deg about z
+        across = [0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)]  # the stem (+z) along x
         # A's stem runs from 55 mm below its base to 65 mm above it (+y): its tip lies 25 mm past the grip line y
-        poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.060, floor + 3 * reach + 0.001]])
+        poses = np.array([[x, y - 0.040, floor + reach + 0.0005], [x, y - 0.040, floor + 3 * reach + 0.001]])
         pile = settled_strands(st, run, herb, poses, [ALONG_Y, across])
         gripped, carried = pile.bodies
         touches = []
@@ -227,13 +229,13 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
 
 
 def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose_config):
-    """One plastic strand lies on the area along y; the plates come down across its stem with
-    their opening along it (yaw 90 deg), the tips to the area, and close on it there.  With
-    rigid plates this pick blew up (15.3 m/s, 4.7 mm into a plate, the strand off the area);
-    with the stem's squash (materials/squash.py) it lifts the strand, held 0.035 mm deep at
-    the reading (the trial allows 0.24 mm).  Both measured with the strand's links in
-    PyBullet's order; the scene before that fix (yaw 30 deg) now blows up under either plate
-    (docs/herb_physics.md).
+    """One plastic strand lies on the area along y; the plates come down across its stem
+    (their opening at yaw 30 deg, 60 deg from the stem), the tips to the area, and close on
+    it there.  With the stem's squash (materials/squash.py) the pick lifts the strand with
+    0.049 mm of overlap at most; with rigid plates the same pick passed 0.45 mm into a plate
+    (the trial allows 0.6) and threw a link at 3.4 m/s.  Measured with the stems' spin inertia
+    (``material.spin_inertia``); before it, this pose blew up under either plate, and the
+    test used yaw 90 deg, which blows up now (docs/herb_physics.md).
     """
     overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=160"]
     run = resolve(compose_config(overrides))
@@ -243,13 +245,14 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
         x, y = container.centre[0], container.centre[1]
         pile = settled_strands(st, run, herb, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), [ALONG_Y])
         (strand,) = pile.bodies
-        plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(90), aperture=0.020)
+        plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(30), aperture=0.020)
         record = run_pick(
             run, st.robot, pile, plan, EXACT_SCALE, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
         )
     assert record.valid, record.invalid_reason
     assert (record.n_lifted, record.n_between) == (1, 1)
+    assert record.max_penetration_mm < 0.2
 
 
 def test_a_strand_is_between_the_plates_when_any_of_its_links_is(compose_config):

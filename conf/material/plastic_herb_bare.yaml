@@ -26,6 +26,7 @@ squash_stiffness: 2.0e5      # N/m a contact point, EST: Hertz line contact of a
                              # about critically, only 2 x 10^5 held all three probe stems (materials/squash.py, docs/herb_physics.md)
 squash_damping: 80.0         # N s/m: critical for a plate (8 g) on that spring, 2 sqrt(k m): a plate does not bounce on a stem
 rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
+spin_inertia: 10.0           # as plastic_herb: PyBullet's multibodies need it (docs/herb_physics.md, "Rolling stems")
 identical_strands: true      # SPEC 3
 seed: 0
 bulk_packing: 0.03           # EST: only for the fit-in-box check

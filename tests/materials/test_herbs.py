@@ -100,19 +100,22 @@ def test_herbs_are_lifted_their_longest_strand_higher_than_staples_unless_the_co
 
 
 def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_config, tmp_path):
-    """Trial 2 of a 2 g bare pile (seed 0): a plate tip comes down on a stem lying on the area
+    """Trial 6 of a 2 g bare pile (seed 0): a plate tip comes down on a stem lying on the area
     and stops on it, 2.2 mm (a stem's thickness) above the floor, pressing it with the mount's
-    3 N.  The close then drags the pinched stem along until the plates squeeze it between their
-    tips.  At the grip's former 100 solver iterations the squeezed stem shot out at 17 m/s and
-    the trial blew up (10.5 m/s at the reading, 2.9 mm into a plate, two strands off the area);
-    at 300 (conf/sim/herbs.yaml) the pick is valid, with at most 0.05 mm of overlap (measured).
-    The pile is formed at the 50 solver iterations it was found with (herbs' piles now form at
-    150); the pick runs inside the grip's settings all the same.
+    3 N, and the close drags the pinched stem along.  Found on trial 2 before the stems' spin
+    inertia (``material.spin_inertia``): at the grip's former 100 solver iterations the
+    squeezed stem shot out at 17 m/s (10.5 m/s at the reading, 2.9 mm into a plate, two
+    strands off the area); at 300 (conf/sim/herbs.yaml) the pick was valid.  With the spin
+    inertia, trial 2's tips no longer stop on a stem, and trial 6's pick is valid at 300
+    (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
+    needed has not been measured beyond these eight piles, all valid at either setting.
+    The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
+    now form at 150); the pick runs inside the grip's settings all the same.
     """
     overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
-    record = one_trial(run, material, strategy, camera, None, 2, "test", cache=tmp_path)
+    record = one_trial(run, material, strategy, camera, None, 6, "test", cache=tmp_path)
     assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"
     assert record.valid, record.invalid_reason  # no blow-up, nothing off the area, no plate passed half a stem
 
@@ -297,7 +300,9 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
 def test_a_bare_stem_rolling_on_the_area_comes_to_rest(compose_config):
     """Bullet gives a round stem no rolling resistance: tipped out, bare strands rolled on and their piles never settled.
 
-    Without ``rolling_friction`` this stem still rolls at 23 mm/s after 1.25 s (measured).
+    Without ``rolling_friction`` this stem still rolls at 9 mm/s after 3.25 s (measured). It
+    stops after 3 s and 38 mm; its heavier spin (``spin_inertia``) rolls on longer than a rod,
+    which stopped after 1.25 s and 22 mm.
     """
     run = resolve(compose_config(["scene=herb_area", "material=plastic_herb_bare"]))
     herb = build(run.material)
@@ -308,8 +313,44 @@ def test_a_bare_stem_rolling_on_the_area_comes_to_rest(compose_config):
         (body,) = herb.create_items(client, np.array([start]), np.array([along_y]))
         spin = 40.0  # rad/s about the stem, rolling along x at 44 mm/s
         client.resetBaseVelocity(body, [spin * herb.stem_radius * MM, 0.0, 0.0], [0.0, spin, 0.0])
-        st.world.step(st.world.steps_for(1.25))
+        st.world.step(st.world.steps_for(3.25))
         assert body_speed(client, body) < run.sim.settle_speed
+
+
+def slide_down_a_slope(herb: HerbMaterial, sim: SimConfig, tilt: float, yaw: float) -> tuple[float, float]:
+    """A strand laid across a static plate tilted by ``tilt`` deg, its stem ``yaw`` deg off the level:
+    the deepest contact with the plate (m) and the fastest point (m/s) in a second."""
+    with physics_client(sim) as client:
+        world = World(client, sim)
+        turn = client.getQuaternionFromEuler([np.radians(tilt), 0.0, 0.0])
+        half = 0.0015
+        plate = client.createMultiBody(0.0, client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.15, 0.15, half]), -1, [0.0, 0.0, 1.0], turn)
+        client.changeDynamics(plate, -1, lateralFriction=1.0)
+        lying = client.multiplyTransforms([0, 0, 0], turn, [0, 0, 0], client.getQuaternionFromEuler([0.0, np.pi / 2, np.radians(yaw)]))[1]
+        normal = np.array(client.getMatrixFromQuaternion(turn)).reshape(3, 3)[:, 2]
+        start = np.array([0.0, 0.0, 1.0]) + (half + herb.stem_radius * MM + 0.0005) * normal
+        (body,) = herb.create_items(client, start[None], np.array([lying]))
+        deepest = fastest = 0.0
+        for _ in range(world.steps_for(1.0)):
+            world.step(1)
+            deepest = max([deepest] + [-c[8] for c in client.getContactPoints(body, plate)])
+            fastest = max(fastest, body_speed(client, body))
+    return deepest, fastest
+
+
+def test_a_stem_rolling_down_a_slope_stays_on_it(material):
+    """With a rod's inertia about its own axis a rolling stem sinks into the slope and is
+    thrown off it (PyBullet's multibodies; ``spin_inertia`` says why): here 5.4 mm and 14 m/s."""
+    herb = material("plastic_herb_bare")
+    deepest, fastest = slide_down_a_slope(herb, SIM, tilt=20.0, yaw=45.0)
+    assert deepest < 0.1 * MM and fastest < 0.5
+    deepest, fastest = slide_down_a_slope(dataclasses.replace(herb, spin_inertia=1.0), SIM, tilt=20.0, yaw=45.0)
+    assert deepest > 1 * MM and fastest > 2.0
+
+
+def test_spin_inertia_below_a_rod_s_stops_naming_the_field():
+    with pytest.raises(ConfigError, match="material.spin_inertia"):
+        HerbMaterial(spin_inertia=0.5)
 
 
 # --- soft leaves (material.soft_leaves) ---------------------------------------------
