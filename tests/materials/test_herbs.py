@@ -340,7 +340,8 @@ def slide_down_a_slope(herb: HerbMaterial, sim: SimConfig, tilt: float, yaw: flo
 
 def test_a_stem_rolling_down_a_slope_stays_on_it(material):
     """With a rod's inertia about its own axis a rolling stem sinks into the slope and is
-    thrown off it (PyBullet's multibodies; ``spin_inertia`` says why): here 5.4 mm and 14 m/s."""
+    thrown off it (PyBullet's multibodies; ``spin_inertia`` says why): here 6.4 mm and 10.8 m/s
+    (0.011 mm and 0.10 m/s with the spin inertia)."""
     herb = material("plastic_herb_bare")
     deepest, fastest = slide_down_a_slope(herb, SIM, tilt=20.0, yaw=45.0)
     assert deepest < 0.1 * MM and fastest < 0.5
