@@ -233,7 +233,7 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
     (their opening at yaw 30 deg, 60 deg from the stem), the tips to the area, and close on
     it there.  With the stem's squash (materials/squash.py) the pick lifts the strand with
     0.049 mm of overlap at most; with rigid plates the same pick passed 0.45 mm into a plate
-    (the trial allows 0.6) and threw a link at 3.4 m/s.  Measured with the stems' spin inertia
+    (the trial allows 0.6), a link reaching 3.4 m/s.  Measured with the stems' spin inertia
     (``material.spin_inertia``); before it, this pose blew up under either plate, and the
     test used yaw 90 deg, which blows up now (docs/herb_physics.md).
     """

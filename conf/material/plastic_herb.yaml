@@ -36,8 +36,8 @@ squash_damping: 80.0         # N s/m: critical for a plate (8 g) on that spring,
 rolling_friction: 1.0e-5      # m, EST: rolling resistance (0.01 mm: ~1 % of the stem radius); without it bare stems tipped
                              # out rolled on at up to 150 rad/s and 0 of 3 re-formed 10 g bare piles settled (3 of 3 with it;
                              # a 30 g one still rolled at 26 rad/s; docs/herb_physics.md)
-spin_inertia: 10.0           # a link's inertia about its own axis, times a rod's: NOT a material property but what keeps
-                             # PyBullet's multibodies stable. A stem rolling fast with a true rod's inertia sinks into what
+spin_inertia: 10.0           # a link's inertia about its own axis, times its shape's: NOT a material property but what keeps
+                             # PyBullet's multibodies stable. A stem rolling fast with its shape's inertia sinks into what
                              # it lies on and is thrown (a bare stem on a 20 deg slope: 5.4 mm deep, 14 m/s); at 10, 0.01 mm.
                              # It rolls down a slope at 0.22 of a rod's acceleration (docs/herb_physics.md, "Rolling stems")
 identical_strands: true      # SPEC 3
