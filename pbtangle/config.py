@@ -91,6 +91,7 @@ class SimConfig:
     grip_contact_erp: float = 0.8
     grip_split_impulse: bool = True  # overlaps are undone without adding speed (no wire thrown out from under a tip)
     grip_erp_ramp: float = 0.0  # s: the grip's contact ERP rises from the pile's rate to grip_contact_erp over this; 0: at once
+    grip_refine_descent: bool = True  # the descent into the pile at the grip's steps too; false: at the pile's, refined at the bottom
     rest_margin: float | None = 5.0  # mm beyond the plates' reach where settled rigid items rest until touched; null: none rest
     wake_travel: float = 0.5  # mm: an item moved this far from where it lay wakes the resting items it touches
     wake_check_time: float = 5e-4  # s between checks of the wake rule
@@ -106,6 +107,10 @@ class SimConfig:
         require(0.0 < self.grip_contact_erp <= 1.0, "sim.grip_contact_erp", "must be in (0, 1]")
         require(self.grip_erp_ramp >= 0.0, "sim.grip_erp_ramp", "must be >= 0 s")
         require(self.rest_margin is None or self.rest_margin >= 0.0, "sim.rest_margin", "must be >= 0 mm, or null")
+        require(
+            self.grip_refine_descent or self.rest_margin is None, "sim.grip_refine_descent",
+            "false needs sim.rest_margin: null (the wake rule counts grip steps, which a descent at the pile's step would check grip_substeps times too seldom)",
+        )
         require(self.wake_travel > 0.0, "sim.wake_travel", "must be positive")
         require(self.wake_check_time > 0.0, "sim.wake_check_time", "must be positive")
         require(self.rest_after is None or self.rest_after > 0.0, "sim.rest_after", "must be positive, or null")

@@ -45,7 +45,7 @@ RUN_FILE = "run.json"
 SNAPSHOT_FORMAT = 6  # bump when PileSnapshot or the way piles form changes (6: herb links in PyBullet's order), so old caches are not read
 PICK_ONLY_SETTINGS = (
     "grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "grip_erp_ramp",
-    "rest_margin", "wake_travel", "wake_check_time", "rest_after", "wake_force")
+    "grip_refine_descent", "rest_margin", "wake_travel", "wake_check_time", "rest_after", "wake_force")
 PICK_ONLY_MATERIAL = ("plate_friction", "squash_stiffness", "squash_damping")  # how items meet the plates: no plate touches a forming pile
 
 

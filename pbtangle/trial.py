@@ -232,10 +232,18 @@ def run_pick(
         monitor()
         resting()
 
+    def descend() -> None:
+        robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after)
+
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
     phases = [time.perf_counter()]
+    if not cfg.sim.grip_refine_descent:
+        descend()
     with world.refined(cfg.sim.grip_refinement):
-        robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after)
+        if cfg.sim.grip_refine_descent:
+            descend()
+        else:
+            robot.step(world.steps_for(cfg.sim.grip_erp_ramp), after=after)  # the plates still while the ERP rises
         insertion_depth = robot.tool_pose()[0][2] - floor
         if plan.spread_width is not None:
             robot.open_to(plan.spread_width, after=after)

@@ -60,3 +60,9 @@ def test_unknown_key_is_refused(compose_config):
 def test_trials_must_be_positive(compose_config):
     with pytest.raises(ConfigError, match=r"^trials: "):
         resolve(compose_config(["trials=0"]))
+
+
+def test_a_descent_at_the_pile_s_step_with_resting_items_is_refused_naming_the_field(compose_config):
+    with pytest.raises(ConfigError, match=r"^sim\.grip_refine_descent: .*sim\.rest_margin: null"):
+        resolve(compose_config(["sim.grip_refine_descent=false"]))  # staples rest items beyond the plates' reach
+    assert not resolve(compose_config(["sim.grip_refine_descent=false", "sim.rest_margin=null"])).sim.grip_refine_descent

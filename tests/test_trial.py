@@ -228,31 +228,58 @@ def test_a_lifted_strand_carries_another_that_was_never_between_the_plates(compo
         assert record.true_mass_g == pytest.approx(2 * herb.strand_mass)
 
 
-def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose_config):
-    """One plastic strand lies on the area along y; the plates come down across its stem
-    (their opening at yaw 30 deg, 60 deg from the stem), the tips to the area, and close on
-    it there.  With the stem's squash (materials/squash.py) the pick lifts the strand with
-    0.049 mm of overlap at most; with rigid plates the same pick passed 0.45 mm into a plate
-    (the trial allows 0.6), a link reaching 3.4 m/s.  Measured with the stems' spin inertia
-    (``material.spin_inertia``); before it, this pose blew up under either plate, and the
-    test used yaw 90 deg, which blows up now (docs/herb_physics.md).
-    """
-    overrides = ["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", "robot.lift_height=160"]
-    run = resolve(compose_config(overrides))
+def pick_a_lone_stem(compose_config, overrides: list[str], watch=None):
+    """One plastic strand settled on the area along y, picked across its stem (the plates'
+    opening at yaw 30 deg, w = 20 mm, the tips to the area); ``watch(stage)`` runs before the pick."""
+    run = resolve(compose_config(["scene=herb_area", "material=plastic_herb", "strategy=fp", "gripper.aperture=20", *overrides]))
     herb = build(run.material)
     with stage(run) as st:
         container, client = st.scene.container, st.world.client
         x, y = container.centre[0], container.centre[1]
         pile = settled_strands(st, run, herb, np.array([[x, y - 0.040, container.floor_z + herb.size / 2 + 0.0005]]), [ALONG_Y])
         (strand,) = pile.bodies
+        if watch is not None:
+            watch(st)
         plan = PickPlan(x=stem_under_plates(client, strand, y, st.robot.plates), y=y, yaw=math.radians(30), aperture=0.020)
         record = run_pick(
             run, st.robot, pile, plan, EXACT_SCALE, np.random.default_rng(0),
             experiment="test", trial=0, seed=0, material=herb, strategy_name="fp", discard_empty=True,
         )
+    return run, record
+
+
+def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose_config):
+    """The plates come down across a lone stem (60 deg from it), the tips to the area, and
+    close on it there.  With the stem's squash (materials/squash.py) the pick lifts the strand with
+    0.049 mm of overlap at most; with rigid plates the same pick passed 0.45 mm into a plate
+    (the trial allows 0.6), a link reaching 3.4 m/s.  Measured with the stems' spin inertia
+    (``material.spin_inertia``); before it, this pose blew up under either plate, and the
+    test used yaw 90 deg, which blows up now (docs/herb_physics.md).
+    """
+    _, record = pick_a_lone_stem(compose_config, ["robot.lift_height=160"])
     assert record.valid, record.invalid_reason
     assert (record.n_lifted, record.n_between) == (1, 1)
     assert record.max_penetration_mm < 0.2
+
+
+def test_a_descent_at_the_pile_s_step_gives_way_to_the_grip_s_steps_before_the_close(compose_config):
+    """``sim.grip_refine_descent=false`` (the herbs' setting): the plates come down at the pile's
+    1 ms step and the grip's 1/8 ms steps start at the bottom, before the close; the lone
+    stem is held by contact all the same."""
+    steps = {}
+
+    def watch(st):  # the world's step as each stepped move begins
+        for name in ("move_vertical", "close"):
+            def timed(*args, _move=getattr(st.robot, name), _name=name, **kwargs):
+                steps.setdefault(_name, []).append(st.world.time_step)
+                return _move(*args, **kwargs)
+            setattr(st.robot, name, timed)
+
+    run, record = pick_a_lone_stem(compose_config, ["robot.lift_height=100", "sim.grip_refine_descent=false"], watch)
+    fine = run.sim.time_step / run.sim.grip_substeps
+    assert steps == {"move_vertical": [run.sim.time_step, fine], "close": [fine]}  # down coarse; the close and the lift fine
+    assert record.valid, record.invalid_reason
+    assert record.n_between == 1 and record.max_penetration_mm < 0.2
 
 
 def test_a_strand_is_between_the_plates_when_any_of_its_links_is(compose_config):

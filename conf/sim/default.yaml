@@ -10,6 +10,8 @@ grip_substeps: 8                 # steps per time_step while the plates squeeze 
 grip_solver_iterations: 100
 grip_contact_erp: 0.8
 grip_erp_ramp: 0.0               # s: the grip's ERP at once (staples, split impulse); herbs ramp it (conf/sim/herbs.yaml)
+grip_refine_descent: true        # the descent into the pile at the grip's steps too; false: at the pile's, and the grip's
+                                 # settings come in at the bottom (after the ERP ramp), before the close
 grip_split_impulse: true         # overlaps undone without adding speed; off, wires pinned under a tip are thrown out of the box
 rest_margin: 5.0                 # mm: items this far beyond the plates' reach rest (static) until a moving body touches them
 wake_travel: 0.5                 # mm: an item moved this far from where it lay wakes the resting items it touches
