@@ -254,10 +254,7 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
     0.049 mm of overlap at most; with rigid plates the same pick passed 0.45 mm into a plate
     (the trial allows 0.6), a link reaching 3.4 m/s.  Measured with the stems' spin inertia
     (``material.spin_inertia``); before it, this pose blew up under either plate, and the
-    test used yaw 90 deg, which blows up now (docs/herb_physics.md).  Those figures are
-    with the descent refined; at the pile's step (the herbs' ``sim.grip_refine_descent``)
-    the squash gives 0.045 mm, and rigid plates 0.029 mm: with that descent this scene no
-    longer shows why the squash is needed.
+    test used yaw 90 deg, which blows up now (docs/herb_physics.md).
     """
     _, record = pick_a_lone_stem(compose_config, ["robot.lift_height=160"])
     assert record.valid, record.invalid_reason
@@ -266,9 +263,9 @@ def test_a_stem_squeezed_where_it_lies_on_the_area_is_held_by_its_squash(compose
 
 
 def test_a_descent_at_the_pile_s_step_gives_way_to_the_grip_s_steps_before_the_close(compose_config):
-    """``sim.grip_refine_descent=false`` (the herbs' setting): the plates come down at the pile's
-    1 ms step and the grip's 1/8 ms steps start at the bottom, before the close; the lone
-    stem is held by contact all the same."""
+    """``sim.grip_refine_descent=false``: the plates come down at the pile's 1 ms step and the
+    grip's 1/8 ms steps start at the bottom, before the close; the lone stem is held by
+    contact all the same (the squash test's pick this way: 0.045 mm, against 0.049 mm refined)."""
     steps = {}
 
     def watch(st):  # the world's step as each stepped move begins

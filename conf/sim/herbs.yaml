@@ -29,10 +29,8 @@ solver_iterations: 150
 # 4,080 awake).  Until then every strand stays awake (README "Resting items").
 rest_margin: null
 grip_erp_ramp: 0.025   # s
-# The descent runs at the pile's own step and iterations (at 2 cm/s the plates move 0.02 mm a 1 ms step); the grip's
-# settings come in at the bottom, the plates held still while the ERP rises, before the close.  On the same six 3 g
-# plastic piles (GI) every pick came out as with a refined descent (the same 5 valid, the same strands lifted, the
-# deepest overlaps within 0.01 mm; the invalid one still blew up), and the descents cost 6-12 s instead of 65-305 s
-# (docs/herb_physics.md, "A descent at the pile's step").
-grip_refine_descent: false
+# The descent stays at the grip's steps (sim.grip_refine_descent: true, the default).  At the pile's own step it cost
+# 36-54 s instead of 803-923 s over six 3 g piles each of plastic herb and wild rocket, every pick with the same outcome,
+# but on a 30 g plastic pile the tips went 3.4 mm deeper (2.65 against 6.07 mm above the area), 16 strands were between
+# the plates instead of 13, and 12 came up instead of 5: not the same pick (docs/herb_physics.md, "A descent at the pile's step").
 grip_solver_iterations: 300

@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from pbtangle.config import MM, ConfigError, SceneConfig, SimConfig, build, resolve
-from pbtangle import experiment
-from pbtangle.experiment import one_trial, stage, trial_pile
+from pbtangle.experiment import one_trial, stage
 from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
 from pbtangle.materials.pile import Pile, body_speed, pour
 from pbtangle.sim import soft
@@ -80,7 +79,7 @@ def test_each_link_index_is_the_link_the_model_lists_there(material, name):
 def test_herbs_take_their_pile_and_grip_settings_unless_the_command_line_says_otherwise(compose_config, name):
     herbs = resolve(compose_config([f"material={name}"])).sim  # conf/sim/herbs.yaml
     settings = ("solver_iterations", "grip_erp_ramp", "grip_solver_iterations", "grip_refine_descent")
-    assert [getattr(herbs, k) for k in settings] == [150, 0.025, 300, False]
+    assert [getattr(herbs, k) for k in settings] == [150, 0.025, 300, True]
     default = resolve(compose_config([f"material={name}", "sim=default"])).sim
     assert [getattr(default, k) for k in settings] == [50, 0.0, 100, True]
     assert resolve(compose_config([f"material={name}", "sim.grip_erp_ramp=0.01"])).sim.grip_erp_ramp == 0.01
@@ -101,27 +100,23 @@ def test_herbs_are_lifted_their_longest_strand_higher_than_staples_unless_the_co
     assert resolve(compose_config([f"material={name}", "robot=sawyer_actobotics"])).robot.lift_height == staples
 
 
-def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_config, tmp_path, monkeypatch):
+def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_config, tmp_path):
     """Trial 6 of a 2 g bare pile (seed 0): a plate tip comes down on a stem lying on the area
     and stops on it, 2.2 mm (a stem's thickness) above the floor, pressing it with the mount's
     3 N, and the close drags the pinched stem along.  Found on trial 2 before the stems' spin
     inertia (``material.spin_inertia``): at the grip's former 100 solver iterations the
     squeezed stem shot out at 17 m/s (10.5 m/s at the reading, 2.9 mm into a plate, two
     strands off the area); at 300 (conf/sim/herbs.yaml) the pick was valid.  With the spin
-    inertia, trial 2's tips no longer stop on a stem, and trial 6's pick was valid at 300
-    (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm).
-    The pile is the one the scene was found in, formed at 50 solver iterations (herbs' piles
-    now form at 150).  Since the descent runs at the pile's step (``sim.grip_refine_descent``),
-    the stem is pinched at the pile's iterations: at 50 the pick blew up (12.2 m/s, 3.4 mm into
-    a plate); at the herbs' 150, which this test picks at, it is valid (0.17 mm, one stem).
+    inertia, trial 2's tips no longer stop on a stem, and trial 6's pick is valid at 300
+    (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
+    needed has not been measured beyond these eight piles, all valid at either setting.
+    The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
+    now form at 150); the pick runs inside the grip's settings all the same.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0"]
-    found, run = resolve(compose_config([*overrides, "sim.solver_iterations=50"])), resolve(compose_config(overrides))
+    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
+    run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
-    monkeypatch.setattr(experiment, "pile_key", lambda _: "formed-at-50")  # the pick meets the pile the scene was found in
-    trial_pile(found, material, None, 6, tmp_path)
     record = one_trial(run, material, strategy, camera, None, 6, "test", cache=tmp_path)
-    assert run.sim.solver_iterations == 150
     assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"
     assert record.valid, record.invalid_reason  # no blow-up, nothing off the area, no plate passed half a stem
 
