@@ -238,7 +238,7 @@ def run_pick(
     robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
     phases = [time.perf_counter()]
     if not cfg.sim.grip_refine_descent:
-        descend()
+        descend()  # at the pile's step; the grip's settings come in at the bottom
     with world.refined(cfg.sim.grip_refinement):
         if cfg.sim.grip_refine_descent:
             descend()

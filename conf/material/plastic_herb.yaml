@@ -39,7 +39,7 @@ rolling_friction: 1.0e-5      # m, EST: rolling resistance (0.01 mm: ~1 % of the
 spin_inertia: 10.0           # a link's inertia about its own axis, times its shape's: NOT a material property but what keeps
                              # PyBullet's multibodies stable. A stem rolling fast with its shape's inertia sinks into what
                              # it lies on and is thrown (a bare stem on a 20 deg slope: 5.4 mm deep, 14 m/s); at 10, 0.01 mm.
-                             # It rolls down a slope at 0.22 of a rod's acceleration (docs/herb_physics.md, "Rolling stems")
+                             # It rolls down a slope at 0.22 of its acceleration with the shape's inertia (docs/herb_physics.md, "Rolling stems")
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch
 bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check

@@ -515,12 +515,12 @@ class HerbMaterial:
     def _weight_spin(self, client: BulletClient, body: int, link: int) -> None:
         """Multiply the link's inertia about its own (z) axis by ``spin_inertia``.
 
-        With a rod's inertia a stem that rolls fast, as one sliding down the tipped box
+        With its shape's own inertia a stem that rolls fast, as one sliding down the tipped box
         does, sinks millimetres into what it lies on and is thrown off it: PyBullet's
         multibodies (not its maximal-coordinate bodies) fail so when the inertia about a
         body's own axis is as small as a thin stem's (docs/herb_physics.md, "Rolling stems").
-        The cost: a stem rolls down a slope at 1.67 / (1 + 0.67 spin_inertia) of a rod's
-        acceleration (0.22 at 10), since Bullet gives a capsule 0.67 m r^2 about its axis.
+        The cost: a stem rolls down a slope at 1.67 / (1 + 0.67 spin_inertia) of its
+        acceleration at 1 (0.22 at 10), since Bullet gives a capsule 0.67 m r^2 about its axis.
         """
         ix, iy, iz = client.getDynamicsInfo(body, link)[2]
         client.changeDynamics(body, link, localInertiaDiagonal=[ix, iy, iz * self.spin_inertia])

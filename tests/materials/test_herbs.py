@@ -302,8 +302,8 @@ def test_a_bare_stem_rolling_on_the_area_comes_to_rest(compose_config):
     """Bullet gives a round stem no rolling resistance: tipped out, bare strands rolled on and their piles never settled.
 
     Without ``rolling_friction`` this stem still rolls at 9 mm/s after 3.25 s (measured). It
-    stops after 3 s and 38 mm; its heavier spin (``spin_inertia``) rolls on longer than a rod,
-    which stopped after 1.25 s and 22 mm.
+    stops after 3 s and 38 mm; its heavier spin (``spin_inertia``) rolls on longer than with its shape's own
+    inertia, when it stopped after 1.25 s and 22 mm.
     """
     run = resolve(compose_config(["scene=herb_area", "material=plastic_herb_bare"]))
     herb = build(run.material)
@@ -340,7 +340,7 @@ def slide_down_a_slope(herb: HerbMaterial, sim: SimConfig, tilt: float, yaw: flo
 
 
 def test_a_stem_rolling_down_a_slope_stays_on_it(material):
-    """With a rod's inertia about its own axis a rolling stem sinks into the slope and is
+    """With its shape's own inertia about its axis a rolling stem sinks into the slope and is
     thrown off it (PyBullet's multibodies; ``spin_inertia`` says why): here 6.4 mm and 10.8 m/s
     (0.011 mm and 0.10 m/s with the spin inertia)."""
     herb = material("plastic_herb_bare")
@@ -350,7 +350,7 @@ def test_a_stem_rolling_down_a_slope_stays_on_it(material):
     assert deepest > 1 * MM and fastest > 2.0
 
 
-def test_spin_inertia_below_a_rod_s_stops_naming_the_field():
+def test_spin_inertia_below_the_shape_s_own_stops_naming_the_field():
     with pytest.raises(ConfigError, match="material.spin_inertia"):
         HerbMaterial(spin_inertia=0.5)
 
