@@ -192,6 +192,7 @@ class RobotConfig:
     base: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, pedestal on the floor
     neutral: list[float] = field(default_factory=lambda: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, 3.3161])
     approach_clearance: float = 3.0  # mm above the highest item before lowering
+    approach_above_material: bool = False  # true: the free-space approach ends approach_clearance above what lies under the gripper
     lower_speed: float = 0.02  # m/s
     lift_speed: float = 0.2  # m/s
     max_acceleration: float = 1.0  # m/s^2 of the tool along a straight-line move

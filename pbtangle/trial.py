@@ -190,6 +190,52 @@ def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: floa
     return beyond
 
 
+APPROACH_SEARCH = 0.1  # m: how far around the gripper :func:`gripper_gap` looks
+APPROACH_MOVES = 200  # at most, in :func:`approach`; each ends within 0.1 mm of where the last one could
+APPROACH_SETTLED = 0.1 * MM  # m: a move shorter than this ends the approach
+
+
+def gripper_gap(robot: Robot) -> float:
+    """Distance from the gripper to the nearest other body (m; negative where they overlap).
+
+    Exact between collision shapes (Bullet's closest points); a soft part (cloth leaf),
+    for which Bullet reports none, counts by the height of its bounds below the gripper's.
+    """
+    client = robot.client
+    gap = APPROACH_SEARCH
+    bottom = min(client.getAABB(robot.body, link)[0][2] for link in robot.gripper_links)
+    for body in (client.getBodyUniqueId(i) for i in range(client.getNumBodies())):
+        if body == robot.body:
+            continue
+        for link in robot.gripper_links:
+            points = client.getClosestPoints(robot.body, body, APPROACH_SEARCH, linkIndexA=link)
+            gap = min([gap, *(cp[8] for cp in points)])
+        for part in soft.attached(client, body):
+            gap = min(gap, bottom - client.getAABB(part)[1][2])
+    return gap
+
+
+def approach(robot: Robot, cfg: RunConfig, plan: PickPlan, pile_top: float, bottom: float) -> None:
+    """The free-space move to where the stepped descent starts: ``approach_clearance`` above the pile's top,
+    or with ``robot.approach_above_material`` on down to that clearance from whatever lies under (or
+    beside) the gripper, but no lower than ``bottom``.
+
+    Each move down is the gripper's distance to the nearest body less the clearance, so no
+    move can reach into anything.  Above the material the descent meets nothing, and a herb
+    pile's grip steps cost the whole pile's: on a 30 g plastic pile the pile's top stood
+    47 mm above the area and the first strand under a plate 36 mm, a quarter of the descent.
+    """
+    clearance = cfg.robot.approach_clearance * MM
+    z = pile_top + clearance
+    robot.move_above(plan.x, plan.y, z, plan.yaw, plan.aperture)
+    for _ in range(APPROACH_MOVES if cfg.robot.approach_above_material else 0):
+        drop = min(gripper_gap(robot) - clearance, z - bottom)
+        if drop < APPROACH_SETTLED:
+            break
+        z -= drop
+        robot.move_above(plan.x, plan.y, z, plan.yaw, plan.aperture)
+
+
 def run_pick(
     cfg: RunConfig,
     robot: Robot,
@@ -232,10 +278,12 @@ def run_pick(
         monitor()
         resting()
 
-    def descend() -> None:
-        robot.move_vertical(floor + cfg.robot.tip_clearance * MM, cfg.robot.lower_speed, after=after)
+    bottom = floor + cfg.robot.tip_clearance * MM
 
-    robot.move_above(plan.x, plan.y, pile_top + cfg.robot.approach_clearance * MM, plan.yaw, plan.aperture)
+    def descend() -> None:
+        robot.move_vertical(bottom, cfg.robot.lower_speed, after=after)
+
+    approach(robot, cfg, plan, pile_top, bottom)
     phases = [time.perf_counter()]
     if not cfg.sim.grip_refine_descent:
         descend()  # at the pile's step; the grip's settings come in at the bottom

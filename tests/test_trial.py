@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 
 import numpy as np
@@ -15,7 +16,7 @@ from pbtangle.materials.staples import StapleMaterial
 from pbtangle.scale import ScaleModel
 from pbtangle.sim.robot import PlateGeometry
 from pbtangle.strategies import FixedPoint, PickContext, PickPlan
-from pbtangle.trial import HOLD_PENETRATION_BOUND, between_plates, lifted_items, out_of_reach, run_pick
+from pbtangle.trial import HOLD_PENETRATION_BOUND, approach, between_plates, lifted_items, out_of_reach, run_pick
 
 SMALL_BOX = SceneConfig(name="small_box", box_inner=[40.0, 40.0, 20.0])
 STAPLES = StapleMaterial(pile_mass=3.0)
@@ -149,6 +150,28 @@ class LinkBounds:
 
     def getAABB(self, body, link):
         return self.links[body][link + 1]
+
+
+@pytest.mark.parametrize("above_material", [False, True])
+def test_the_approach_ends_above_the_pile_s_top_or_above_what_lies_under_the_gripper(above_material):
+    """A block 8 mm high under one plate, the pile's top 15 mm up elsewhere: the stepped descent starts
+    ``approach_clearance`` above the top, or with ``robot.approach_above_material`` above the block
+    (within the 0.1 mm at which the approach stops moving)."""
+    run = dataclasses.replace(  # a box wide enough that no wall lies under the gripper
+        RUN, scene=SceneConfig(name="wide_box", box_inner=[80.0, 80.0, 20.0]),
+        robot=RobotConfig(name="sawyer_actobotics", approach_above_material=above_material))
+    with stage(run) as st:
+        client, centre, floor = st.world.client, st.scene.container.centre, st.scene.container.floor_z
+        plate_x = centre[0] - 0.5 * run.gripper.aperture_m - 0.5 * st.robot.plates.thickness
+        shape = client.createCollisionShape(client.GEOM_BOX, halfExtents=[0.002, 0.005, 0.004])
+        client.createMultiBody(0, shape, basePosition=[plate_x, centre[1], floor + 0.004])
+        plan = PickPlan(x=centre[0], y=centre[1], yaw=0.0, aperture=run.gripper.aperture_m)
+        approach(st.robot, run, plan, pile_top=floor + 0.015, bottom=floor + 0.0001)
+        tip = (st.robot.tool_pose()[0][2] - floor) / 1e-3
+    if above_material:
+        assert tip == pytest.approx(8.0 + 3.0, abs=0.1)
+    else:
+        assert tip == pytest.approx(15.0 + 3.0, abs=0.05)
 
 
 def test_only_items_beyond_the_plates_reach_and_margin_rest():

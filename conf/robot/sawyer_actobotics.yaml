@@ -3,6 +3,8 @@ name: sawyer_actobotics
 base: [0.0, 0.0, 0.0]      # pedestal on the floor; the arm base stands 0.91 m up (HARDWARE.md)
 neutral: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, 3.3161]   # HARDWARE.md neutral pose, IK seed
 approach_clearance: 3.0    # mm above the pile top where the stepped descent starts (free space above)
+approach_above_material: false  # true: the free-space approach goes on down to approach_clearance from whatever lies
+                                # under (or beside) the gripper, so the stepped descent meets material at once
 lower_speed: 0.02          # m/s into the pile, EST; 3 g piles at 0.05: 8 of 11 picks valid (overlaps, staples thrown out), at 0.02: 10 of 10
 lift_speed: 0.2            # m/s out of it
 max_acceleration: 1.0      # m/s^2, EST: the tool speeds up and slows down this hard on a straight-line move

@@ -76,6 +76,15 @@ def travel_fractions(distance: float, speed: float, acceleration: float, dt: flo
     return covered / distance
 
 
+def ancestry(link: int, parents: dict[int, int]) -> list[int]:
+    """``link`` and every link it hangs from, up to the base (-1 excluded)."""
+    chain = []
+    while link >= 0:
+        chain.append(link)
+        link = parents[link]
+    return chain
+
+
 def down_orientation(client: BulletClient, yaw: float) -> tuple[float, ...]:
     """Quaternion of a tool frame whose z axis points straight down, turned by ``yaw``.
 
@@ -108,6 +117,8 @@ class Robot:
         movable = [j for j in range(self.client.getNumJoints(self.body)) if self.client.getJointInfo(self.body, j)[2] != self.client.JOINT_FIXED]
         self.ik_damping = [IK_WRIST_DAMPING if j == self.wrist else 0.1 for j in movable]
         self.tool = links[TOOL_LINK]
+        parents = {j: self.client.getJointInfo(self.body, j)[16] for j in range(self.client.getNumJoints(self.body))}
+        self.gripper_links = [j for j in parents if self.wrist in ancestry(j, parents)]  # what hangs on the sprung mount
         self.plate_axes = [np.array(self.client.getJointInfo(self.body, j)[13]) for j in self.plate_joints]
         self.squeezing = False
         self._check_grip_step()
