@@ -191,7 +191,7 @@ def out_of_reach(pile: Pile, plan: PickPlan, plates: PlateGeometry, margin: floa
 
 
 APPROACH_SEARCH = 0.1  # m: how far around the gripper :func:`gripper_gap` looks
-APPROACH_MOVES = 200  # at most, in :func:`approach`; each ends within 0.1 mm of where the last one could
+APPROACH_MOVES = 200  # at most, in :func:`approach` (a body beside the gripper, not under it, shortens each move)
 APPROACH_SETTLED = 0.1 * MM  # m: a move shorter than this ends the approach
 
 
@@ -222,13 +222,15 @@ def approach(robot: Robot, cfg: RunConfig, plan: PickPlan, pile_top: float, bott
 
     Each move down is the gripper's distance to the nearest body less the clearance, so no
     move can reach into anything.  Above the material the descent meets nothing, and a herb
-    pile's grip steps cost the whole pile's: on a 30 g plastic pile the pile's top stood
-    47 mm above the area and the first strand under a plate 36 mm, a quarter of the descent.
+    pile's grip steps cost the whole pile's: on a 30 g plastic pile whose top stood 47 mm
+    above the area the approach ended with the tips at 31.5 mm, 18.5 mm of a 44 mm descent.
     """
     clearance = cfg.robot.approach_clearance * MM
     z = pile_top + clearance
     robot.move_above(plan.x, plan.y, z, plan.yaw, plan.aperture)
-    for _ in range(APPROACH_MOVES if cfg.robot.approach_above_material else 0):
+    if not cfg.robot.approach_above_material:
+        return
+    for _ in range(APPROACH_MOVES):
         drop = min(gripper_gap(robot) - clearance, z - bottom)
         if drop < APPROACH_SETTLED:
             break

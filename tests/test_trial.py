@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from pbtangle.config import GripperConfig, RobotConfig, RunConfig, SceneConfig, SimConfig, build, resolve
+from pbtangle.config import MM, GripperConfig, RobotConfig, RunConfig, SceneConfig, SimConfig, build, resolve
 from pbtangle.experiment import stage
 from pbtangle.materials.pile import Pile, pour
 from pbtangle.materials.staples import StapleMaterial
@@ -167,7 +167,7 @@ def test_the_approach_ends_above_the_pile_s_top_or_above_what_lies_under_the_gri
         client.createMultiBody(0, shape, basePosition=[plate_x, centre[1], floor + 0.004])
         plan = PickPlan(x=centre[0], y=centre[1], yaw=0.0, aperture=run.gripper.aperture_m)
         approach(st.robot, run, plan, pile_top=floor + 0.015, bottom=floor + 0.0001)
-        tip = (st.robot.tool_pose()[0][2] - floor) / 1e-3
+        tip = (st.robot.tool_pose()[0][2] - floor) / MM
     if above_material:
         assert tip == pytest.approx(8.0 + 3.0, abs=0.1)
     else:
