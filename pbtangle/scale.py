@@ -34,7 +34,12 @@ class ScaleModel:
         )
 
     def read(self, true_mass_g: float, rng: np.random.Generator) -> float:
-        """Reading (g) for ``true_mass_g``: gain, noise, then rounding to the resolution; never negative."""
+        """Reading (g) for ``true_mass_g``: gain, noise, then rounding to the resolution.
+
+        A tared HX711 reads either side of zero, so an empty or near-empty pick can read
+        below 0 g; clipping there would bias light picks upwards (by +0.06 g on an empty
+        pick at 0.15 g noise).  Only the load cell's capacity bounds the reading.
+        """
         raw = self.gain * true_mass_g + rng.normal(0.0, self.noise)
         quantised = round(raw / self.resolution) * self.resolution
-        return float(min(max(quantised, 0.0), self.capacity))
+        return float(min(quantised, self.capacity))
