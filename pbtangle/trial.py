@@ -222,8 +222,9 @@ def approach(robot: Robot, cfg: RunConfig, plan: PickPlan, pile_top: float, bott
 
     Each move down is the gripper's distance to the nearest body less the clearance, so no
     move can reach into anything.  Above the material the descent meets nothing, and a herb
-    pile's grip steps cost the whole pile's: on a 30 g plastic pile whose top stood 47 mm
-    above the area the approach ended with the tips at 31.5 mm, 18.5 mm of a 44 mm descent.
+    pile's grip steps cost the whole pile's; it gains only where the material under the plates
+    lies well below the pile's top (a 30 g plastic pick at the area's centre: 1.7 mm, the pile's
+    top strand lay 3 mm under a plate; docs/herb_physics.md).
     """
     clearance = cfg.robot.approach_clearance * MM
     z = pile_top + clearance
