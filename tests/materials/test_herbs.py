@@ -1,4 +1,4 @@
-"""Herb strands: link counts within PyBullet's limit, masses as configured, contacts, a settling pile, soft leaves."""
+"""Herb strands: link counts within PyBullet's limit, masses as configured, contacts, a settling pile, a short run, soft leaves."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pbtangle.config import MM, ConfigError, SceneConfig, SimConfig, build, resolve
-from pbtangle.experiment import one_trial, stage
+from pbtangle.experiment import one_trial, run_trials, stage
 from pbtangle.materials.herbs import MAX_LINKS, SOFT_LEAF_NODES, HerbMaterial
 from pbtangle.materials.pile import Pile, body_speed, pour
 from pbtangle.sim import soft
@@ -296,6 +296,25 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
         assert np.all(np.isfinite(speeds)) and speeds.max() < SIM.blowup_speed
         links = np.array([client.getLinkState(b, j)[0] for b in pile.bodies for j in range(client.getNumJoints(b))])
         assert pile.escaped() == 0 and np.all(container.contains(links, margin=0.002))
+
+
+@pytest.mark.longest
+def test_a_short_fp_run_on_fresh_piles_never_blows_up_and_loses_no_strand(compose_config, tmp_path):
+    """The suite's short version of issue #3's 100-trial run: FP, the command's default, at the
+    herbs' own settings (2 cm/s descent, 300 grip iterations, 160 mm lift), two trials, each
+    pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, so this
+    checks the forming, the pick and the reading, not a tangle (~95 s a trial on an idle
+    core; 3 g piles cost three times as much).  A plate passing into a stem makes a pick
+    invalid and is allowed here (its depth is measured in every trial); a blow-up or a strand
+    off the area is not.  Measured: both valid, the strand lifted, 0.079 mm.  Wild rocket's
+    1.5 g piles (3 strands) do not pass: trial 0 blew up (12.5 m/s, a strand off the area).
+    """
+    overrides = ["material=plastic_herb", "scene=herb_area", "material.pile_mass=1.5", "trials=2", "seed=0"]
+    rows = run_trials(compose_config([*overrides, f"pile_cache={tmp_path / 'piles'}"]), tmp_path / "run", progress=False)
+    assert list(rows.trial) == [0, 1]
+    for reason, penetration in zip(rows.invalid_reason.astype("string").fillna(""), rows.max_penetration_mm):
+        assert "blow-up" not in reason and "left the" not in reason, reason
+        assert np.isfinite(penetration)
 
 
 def test_a_bare_stem_rolling_on_the_area_comes_to_rest(compose_config):
