@@ -303,11 +303,12 @@ def test_a_short_fp_run_on_fresh_piles_never_blows_up_and_loses_no_strand(compos
     """The suite's short version of issue #3's 100-trial run: FP, the command's default, at the
     herbs' own settings (2 cm/s descent, 300 grip iterations, 160 mm lift), two trials, each
     pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, so this
-    checks the forming, the pick and the reading, not a tangle (112-148 s a trial with three
-    jobs on the two cores; GI picks on 3 g piles took about twice that).  A plate passing
-    into a stem makes a pick invalid and is allowed here (its depth is measured in every
-    trial); a blow-up or a strand off the area is not.  Measured: both valid, the strand lifted, 0.079 mm.  Wild rocket's
-    1.5 g piles (3 strands) do not pass: trial 0 blew up (12.5 m/s, a strand off the area).
+    checks the forming, the pick and the reading, not a tangle (183 s for both trials in an
+    idle CI; GI picks on 3 g piles took about twice as long a pick).  A plate passing into a
+    stem makes a pick invalid and is allowed here (its depth is measured in every trial); a
+    blow-up or a strand off the area is not.  Measured: both valid, the strand lifted,
+    0.079 mm.  Wild rocket's 1.5 g piles (3 strands) do not pass: trial 0 blew up (12.5 m/s,
+    a strand off the area).
     """
     overrides = ["material=plastic_herb", "scene=herb_area", "material.pile_mass=1.5", "trials=2", "seed=0"]
     rows = run_trials(compose_config([*overrides, f"pile_cache={tmp_path / 'piles'}"]), tmp_path / "run", progress=False)
