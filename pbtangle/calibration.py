@@ -165,15 +165,21 @@ def write_evaluation(directory: Path, target: str, parameters: dict) -> Fit:
 # --- the sweep's report ---------------------------------------------------------------
 
 
-def load_evaluations(sweep: Path) -> pd.DataFrame:
-    """One row per evaluation under ``sweep``: job, parameters, loss, passed, and its calibration.json."""
-    files = sorted(sweep.glob(f"*/{CALIBRATION_FILE}"), key=lambda f: (len(f.parent.name), f.parent.name))
-    if not files:
-        raise ReportError(f"no {CALIBRATION_FILE} under {sweep}/*/")
+def load_evaluations(sweeps: list[Path]) -> pd.DataFrame:
+    """One row per evaluation under the ``sweeps`` (in order): job, parameters, loss, passed, and its calibration.json.
+
+    A search continued over several runs (one Optuna database, a sweep dir per run)
+    has a job 0 in each dir, so with more than one dir a job is named ``dir/number``.
+    """
     rows = []
-    for file in files:
-        record = json.loads(file.read_text())
-        rows.append({"job": file.parent.name, **record["parameters"], "loss": record["loss"], "passed": record["passed"], "_record": record})
+    for sweep in sweeps:
+        files = sorted(sweep.glob(f"*/{CALIBRATION_FILE}"), key=lambda f: (len(f.parent.name), f.parent.name))
+        if not files:
+            raise ReportError(f"no {CALIBRATION_FILE} under {sweep}/*/")
+        for file in files:
+            record = json.loads(file.read_text())
+            job = file.parent.name if len(sweeps) == 1 else f"{sweep.name}/{file.parent.name}"
+            rows.append({"job": job, **record["parameters"], "loss": record["loss"], "passed": record["passed"], "_record": record})
     return pd.DataFrame(rows)
 
 
@@ -255,11 +261,11 @@ def plot_fit(fit: dict, path: Path) -> None:
     figure.savefig(path, dpi=110)
 
 
-def write_calibration_report(sweep: Path | str, out: Path | str | None = None) -> Path:
-    """Write the report of the calibration sweep in ``sweep`` into ``out`` (default ``sweep``/calibration_report)."""
-    sweep = Path(sweep)
-    evaluations = load_evaluations(sweep)
-    out = Path(out) if out is not None else sweep / REPORT_DIR
+def write_calibration_report(sweeps: Path | str | list, out: Path | str | None = None) -> Path:
+    """Write the report of the calibration sweep(s) into ``out`` (default: the first sweep's calibration_report)."""
+    sweeps = [Path(p) for p in (sweeps if isinstance(sweeps, list) else [sweeps])]
+    evaluations = load_evaluations(sweeps)
+    out = Path(out) if out is not None else sweeps[0] / REPORT_DIR
     out.mkdir(parents=True, exist_ok=True)
     parameters = [c for c in evaluations.columns if c not in ("job", "loss", "passed", "_record")]
     best = evaluations.loc[evaluations["loss"].idxmin()]
@@ -272,7 +278,7 @@ def write_calibration_report(sweep: Path | str, out: Path | str | None = None) -
     lines = [
         f"# Calibration: {record['target']}",
         "",
-        f"Source: `{sweep}`; {len(evaluations)} evaluation(s); rig data: `{RIG_DATA.name}` ({rig_data()['source']}).",
+        f"Source: {', '.join(f'`{sweep}`' for sweep in sweeps)}; {len(evaluations)} evaluation(s); rig data: `{RIG_DATA.name}` ({rig_data()['source']}).",
         "",
         f"Best: evaluation `{best['job']}`, loss {best['loss']:.3g}, "
         f"{'within every tolerance' if best['passed'] else 'outside the tolerances'}; {summary}.",
@@ -315,9 +321,9 @@ class CalibrationCallback(Callback):
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pbtangle.calibration", description=__doc__.splitlines()[0])
-    parser.add_argument("path", type=Path, help="a calibration sweep directory")
-    parser.add_argument("--out", type=Path, help=f"where to write the report (default: PATH/{REPORT_DIR})")
-    return command_line(parser, lambda args: write_calibration_report(args.path, args.out), argv)
+    parser.add_argument("paths", type=Path, nargs="+", help="calibration sweep directories: one search, continued run after run")
+    parser.add_argument("--out", type=Path, help=f"where to write the report (default: the first PATH/{REPORT_DIR})")
+    return command_line(parser, lambda args: write_calibration_report(args.paths, args.out), argv)
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import optuna
 import pandas as pd
 import pytest
 from omegaconf import OmegaConf
@@ -142,12 +143,28 @@ def test_presets_search_real_fields_over_the_rig_conditions(compose_config, name
                 assert float(OmegaConf.select(condition, key)) == float(value)
 
 
+def test_a_search_continued_in_a_second_sweep_dir_reports_as_one(tmp_path):
+    for sweep, scales in (("first", [1.5, 0.7]), ("second", [1.05])):
+        for number, scale in enumerate(scales):
+            job = tmp_path / sweep / str(number)
+            write_job(job, staple_trials(scale))
+            write_evaluation(job, "staples_e2", {"material.friction": scale / 2})
+    report = write_calibration_report([tmp_path / "first", tmp_path / "second"], tmp_path / "report")
+    evaluations = pd.read_csv(report.parent / "evaluations.csv")
+    assert evaluations["job"].tolist() == ["first/0", "first/1", "second/0"]
+    assert "Best: evaluation `second/0`" in report.read_text()
+
+
 def test_a_two_evaluation_search_runs_and_reports(tmp_path):
-    """Tiny 1.5 g piles, one pick per PL: the machinery end to end, not a calibration."""
-    sweep = tmp_path / "sweep"
+    """Tiny 1.5 g piles, one pick per PL: the machinery end to end, not a calibration.
+
+    The study is kept in a database, as a search continued in a later run keeps it.
+    """
+    sweep, storage = tmp_path / "sweep", f"sqlite:///{tmp_path / 'study.db'}"
     command = [
         sys.executable, "-m", "pbtangle", "experiment=calibrate_staples", "trials_scale=0.05", "material.pile_mass=1.5",
         "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", f"hydra.sweep.dir={sweep}", f"pile_cache={tmp_path / 'piles'}",
+        f"hydra.sweeper.storage={storage}",
     ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -157,3 +174,5 @@ def test_a_two_evaluation_search_runs_and_reports(tmp_path):
     for job in ("0", "1"):
         assert sorted(p.name for p in (sweep / job).glob("l*")) == ["l10", "l12", "l6", "l8"]
     assert (sweep / "optimization_results.yaml").exists()
+    study = optuna.load_study(study_name="calibrate_staples", storage=storage)
+    assert np.allclose(sorted(trial.value for trial in study.trials), sorted(evaluations["loss"]))

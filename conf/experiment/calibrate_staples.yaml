@@ -8,6 +8,10 @@
 # calibration_report/calibration.md when it ends.  Cost: 4 x trials picks (4-8 min each on
 # 60 g) per evaluation, n_jobs evaluations at a time.
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
+# To continue a search in a later run, keep the Optuna study in a database and give each run
+# its own sweep dir (job numbers restart at 0); the report takes them all:
+#   ... hydra.sweeper.storage=sqlite:///runs/calibrate_staples.db hydra.sweep.dir=runs/cal/2
+#   python -m pbtangle.calibration runs/cal/1 runs/cal/2 --out docs/calibration/NAME
 defaults:
   - override /scene: staple_box
   - override /material: staples
@@ -54,3 +58,6 @@ hydra:
       scene.vibration_amplitude: interval(0.05, 0.3) # mm, the coin motor's shaking (EST)
       scene.vibration_sim_time: interval(0.1, 0.6)   # s simulated standing for the rig's 10 s
       sim.contact_erp: interval(0.1, 0.4)            # contact settings (resting penetration vs bounce)
+      robot.press_limit: interval(3.0, 25.0)         # N the sprung mount presses the plates down with (EST; the arm
+                                                     # is commanded to "tips just touch the floor", SPEC 4.1): the
+                                                     # parameter that moves the picked mass most (docs/calibration/press_limit)
