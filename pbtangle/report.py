@@ -38,6 +38,9 @@ RUN_FILE = "run.json"
 REPORT_DIR = "report"
 REPORT_FILE = "report.md"
 CONDITIONS = ("strategy", "material", "protrusion_length_mm", "aperture_mm", "pile_mass_g", "target_mass_g")
+# Run settings that say how many trials ran, from which seed or where, not what was picked;
+# jobs that differ only in them are one condition (Hydra's job names leave out the same keys).
+NOT_CONDITIONS = ("trials", "seed", "pile_cache", "save_maps", "trials_scale", "models_dir", "experiment", "sweep_limit")
 SYMBOLS = {"protrusion_length_mm": ("l", "mm"), "aperture_mm": ("w", "mm"), "pile_mass_g": ("p", "g"), "target_mass_g": ("m_t", "g")}
 FACTOR_NAMES = {"strategy": "strategy", "material": "material"} | {f: f"{s} ({unit})" for f, (s, unit) in SYMBOLS.items()}
 MATERIAL_LABELS = {"plastic_herb": "with protrusions", "plastic_herb_bare": "without protrusions"}  # SPEC 3, E1
@@ -143,6 +146,7 @@ def load_results(path: Path | str, model_files=()) -> Results:
     trials = pd.concat(frames, ignore_index=True)
     if trials.empty:
         raise ReportError(f"the {TRIALS_FILE} files under {root} hold no trials")
+    trials = with_swept_settings(trials, runs)
     trials["valid"] = trials["valid"].astype(bool)
     trials["discarded"] = trials["discarded"].astype(bool)
     trials["kept"] = trials["valid"] & ~trials["discarded"]
@@ -156,9 +160,41 @@ def load_results(path: Path | str, model_files=()) -> Results:
     return Results(root, trials, runs, [load_model(p) for p in sorted(paths)])
 
 
+def settings(config: dict, prefix: str = "") -> dict[str, object]:
+    """A resolved config as dotted keys and hashable values (lists as their JSON text)."""
+    flat = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat |= settings(value, f"{name}.")
+        else:
+            flat[name] = json.dumps(value) if isinstance(value, list) else value
+    return flat
+
+
+def with_swept_settings(trials: pd.DataFrame, runs: dict[str, dict]) -> pd.DataFrame:
+    """``trials`` plus a column (named by its dotted key) for each setting the jobs differ in beyond the conditions.
+
+    A sweep over any setting (``robot.press_limit=3,10,20``) is then as many conditions,
+    not one pooled sample.  Settings that follow from the condition columns (a material's
+    stem length, a strategy's yaw sweep) and :data:`NOT_CONDITIONS` add nothing.
+    """
+    per_job = pd.DataFrame.from_dict({job: settings(meta.get("config", {})) for job, meta in runs.items()}, orient="index")
+    candidates = [
+        key for key in per_job
+        if per_job[key].nunique(dropna=False) > 1 and not any(key == k or key.startswith(f"{k}.") for k in NOT_CONDITIONS)
+    ]
+    if not candidates:
+        return trials
+    conditions = trials.groupby("job")[list(CONDITIONS)].first().join(per_job[candidates])
+    swept = [key for key in candidates if conditions.groupby(list(CONDITIONS), dropna=False)[key].nunique(dropna=False).max() > 1]
+    return trials.join(per_job[swept], on="job") if swept else trials
+
+
 def varying(trials: pd.DataFrame) -> list[str]:
-    """The condition columns that take more than one value."""
-    return [f for f in CONDITIONS if trials[f].nunique(dropna=False) > 1]
+    """The condition columns that take more than one value, then the swept settings (dotted keys)."""
+    factors = [*CONDITIONS, *(c for c in trials.columns if "." in c)]
+    return [f for f in factors if trials[f].nunique(dropna=False) > 1]
 
 
 def label(factor: str, value) -> str:
@@ -173,11 +209,16 @@ def label(factor: str, value) -> str:
 
 
 def named(factor: str, value) -> str:
-    """A condition value that says what it is: 'l = 10 mm', 'snp'."""
+    """A condition value that says what it is: 'l = 10 mm', 'snp', 'robot.press_limit = 10'."""
     if factor in SYMBOLS:
         symbol, unit = SYMBOLS[factor]
         return f"{symbol} = -" if pd.isna(value) else f"{symbol} = {label(factor, value)} {unit}"
-    return label(factor, value)
+    return label(factor, value) if factor in FACTOR_NAMES else f"{factor} = {label(factor, value)}"
+
+
+def factor_name(factor: str) -> str:
+    """A column heading: 'l (mm)' for a condition, the dotted key for a swept setting."""
+    return FACTOR_NAMES.get(factor, factor)
 
 
 def ordered_labels(frame: pd.DataFrame, factor: str) -> pd.Categorical:
@@ -228,14 +269,14 @@ def cell(mean: float, sd: float, n: int) -> str:
 def study_table(summary: pd.DataFrame, layout: Layout) -> pd.DataFrame:
     """The layout's rows and columns with 'mean ± s.d. (n)' cells, in the conditions' order."""
     measures = ["picked_mass_g"] + (["picking_error_g", "percentage_error"] if layout.measure == "picking_error_g" else [])
-    cells = pd.DataFrame({FACTOR_NAMES[f]: ordered_labels(summary, f) for f in layout.factors})
+    cells = pd.DataFrame({factor_name(f): ordered_labels(summary, f) for f in layout.factors})
     for measure in measures:
         cells[MEASURES[measure]] = [cell(*row) for row in zip(summary[f"{measure}_mean"], summary[f"{measure}_sd"], summary["n"])]
     if layout.columns is None:
         return cells
-    column = FACTOR_NAMES[layout.columns]
+    column = factor_name(layout.columns)
     names = [MEASURES[m] for m in measures]
-    wide = cells.pivot(index=[FACTOR_NAMES[f] for f in layout.rows], columns=column, values=names)
+    wide = cells.pivot(index=[factor_name(f) for f in layout.rows], columns=column, values=names)
     levels = [c for c in cells[column].cat.categories if c in set(cells[column])]
     wide = wide[[(name, level) for level in levels for name in names]].fillna("-")
     wide.columns = [level if len(names) == 1 else f"{level}: {name}" for name, level in wide.columns]
@@ -347,6 +388,9 @@ def mean_difference(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
 
 
 PILE_COLUMNS = ("material", "protrusion_length_mm", "pile_mass_g")  # what shapes a pile, as trials.csv records it
+# Swept settings in these groups may shape the pile too (pbtangle.experiment.pile_key; a few
+# only shape the pick, but a paired test must be sure that the piles were the same).
+PILE_SETTINGS = ("material.", "scene.", "sim.")
 
 
 def matched_values(a: pd.DataFrame, b: pd.DataFrame, measure: str) -> tuple[np.ndarray, np.ndarray] | None:
@@ -359,8 +403,9 @@ def matched_values(a: pd.DataFrame, b: pd.DataFrame, measure: str) -> tuple[np.n
 
 
 def same_piles(a: pd.DataFrame, b: pd.DataFrame) -> bool:
-    """Whether two conditions picked from the same piles: one material, protrusion length and pile mass between them."""
-    return all(pd.concat([a[c], b[c]]).nunique(dropna=False) == 1 for c in PILE_COLUMNS)
+    """Whether two conditions picked from the same piles: one material, protrusion length, pile mass and pile setting between them."""
+    shaping = [*PILE_COLUMNS, *(c for c in a.columns if c.startswith(PILE_SETTINGS))]
+    return all(pd.concat([a[c], b[c]]).nunique(dropna=False) == 1 for c in shaping)
 
 
 def comparisons(trials: pd.DataFrame, layout: Layout) -> pd.DataFrame:
@@ -383,7 +428,7 @@ def comparisons(trials: pd.DataFrame, layout: Layout) -> pd.DataFrame:
                     {
                         "measure": MEASURES[layout.measure],
                         "within": context,
-                        "compared": FACTOR_NAMES[factor],
+                        "compared": factor_name(factor),
                         "a": label(factor, first),
                         "b": label(factor, second),
                     }
@@ -421,7 +466,7 @@ def summary_display(summary: pd.DataFrame, layout: Layout) -> pd.DataFrame:
     shown = summary.astype(object)  # a numeric-only frame would reach tabulate as one float array: counts as 1.000
     for factor in layout.factors:
         shown[factor] = [label(factor, v) for v in summary[factor]]
-    return shown.rename(columns=FACTOR_NAMES)
+    return shown.rename(columns=factor_name)
 
 
 def model_table(models: list[MassModel]) -> pd.DataFrame:

@@ -209,6 +209,30 @@ def test_unknown_experiment_falls_back_to_one_row_per_condition(tmp_path):
     assert "# pbtangle report\n" in report.read_text()
 
 
+def test_a_sweep_over_any_setting_reports_one_condition_per_value(tmp_path):
+    for press, masses in [(3.0, [1.0, 2.0, 1.5]), (10.0, [3.0, 4.0, 3.6])]:
+        write_job(tmp_path / f"p{press:g}", masses, {"robot": {"press_limit": press}, "trials": 3, "paired": True})
+    report = write_report(tmp_path)
+    table = pd.read_csv(report.parent / "table.csv")
+    assert table.to_dict("list") == {"robot.press_limit": [3, 10], "picked mass (g)": ["1.500 ± 0.500 (3)", "3.533 ± 0.503 (3)"]}
+    compared = pd.read_csv(report.parent / "comparisons.csv")
+    assert compared.loc[0, "n_pairs"] == 3  # the mount's press does not shape the pile: trial i met the same one
+
+
+def test_settings_that_follow_from_a_condition_or_count_trials_are_not_conditions(tmp_path):
+    for number, (material, stem, trials) in enumerate([("plastic_herb", 120.0, 3), ("plastic_herb_bare", 110.0, 5)]):
+        config = {"material": {"name": material, "stem_length": stem}, "trials": trials, "paired": True}
+        write_job(tmp_path / str(number), [1.0, 2.0], config, material=material)
+    assert not [c for c in load_results(tmp_path).trials.columns if "." in c]
+
+
+def test_a_swept_setting_that_shapes_the_pile_is_never_matched(tmp_path):
+    for friction in (0.4, 0.6):
+        write_job(tmp_path / f"f{friction}", [1.0, 2.0, 3.0], {"material": {"friction": friction}, "paired": True})
+    compared = pd.read_csv(write_report(tmp_path).parent / "comparisons.csv")
+    assert compared["compared"].tolist() == ["material.friction"] and compared.loc[0, "n_pairs"] == 0
+
+
 def test_conditions_without_enough_valid_trials_do_not_break_the_report(tmp_path):
     write_job(tmp_path / "a", [], {}, invalid=[1.0, 2.0], strategy="fp")
     write_job(tmp_path / "b", [2.0], {}, strategy="snp")
