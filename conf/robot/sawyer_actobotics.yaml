@@ -14,4 +14,5 @@ tip_clearance: 0.1         # mm: plate tips "just touch" the floor (SPEC 4.1); a
 press_limit: 3.0           # N, EST: the gripper hangs on a sprung mount (the Sawyer's series-elastic give) that presses
                            # the plates down with at most this; the arm lowers to tip_clearance and the mount gives.
                            # (Measured: PyBullet holds a plate on 3 crossed wires at a true 10 N with 0.015 mm overlap.)
+                           # To calibrate: the strongest lever on a staple pick (docs/calibration/press_limit).
 hold_time: 0.1             # s still at the lift height before the reading (loose items drop)
