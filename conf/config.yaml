@@ -34,4 +34,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [trials, seed, pile_cache, save_maps, trials_scale, models_dir, experiment]
+        exclude_keys: [trials, seed, pile_cache, save_maps, trials_scale, models_dir, experiment, sweep_limit]  # also never report conditions (pbtangle.report)

@@ -19,6 +19,7 @@ import re
 import sys
 import warnings
 from dataclasses import asdict, dataclass, replace
+from functools import cache
 from itertools import combinations
 from pathlib import Path
 
@@ -26,9 +27,10 @@ import numpy as np
 import pandas as pd
 from hydra.experimental.callback import Callback
 from matplotlib.figure import Figure
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 from scipy import stats
 
+from pbtangle.sim.assets import resource_dir
 from pbtangle.skill import MODEL_FILE, LinearMassModel, MassModel, SkillError, load_model, percentage_error, picking_error
 
 log = logging.getLogger("pbtangle.report")
@@ -38,9 +40,6 @@ RUN_FILE = "run.json"
 REPORT_DIR = "report"
 REPORT_FILE = "report.md"
 CONDITIONS = ("strategy", "material", "protrusion_length_mm", "aperture_mm", "pile_mass_g", "target_mass_g")
-# Run settings that say how many trials ran, from which seed or where, not what was picked;
-# jobs that differ only in them are one condition (Hydra's job names leave out the same keys).
-NOT_CONDITIONS = ("trials", "seed", "pile_cache", "save_maps", "trials_scale", "models_dir", "experiment", "sweep_limit")
 SYMBOLS = {"protrusion_length_mm": ("l", "mm"), "aperture_mm": ("w", "mm"), "pile_mass_g": ("p", "g"), "target_mass_g": ("m_t", "g")}
 FACTOR_NAMES = {"strategy": "strategy", "material": "material"} | {f: f"{s} ({unit})" for f, (s, unit) in SYMBOLS.items()}
 MATERIAL_LABELS = {"plastic_herb": "with protrusions", "plastic_herb_bare": "without protrusions"}  # SPEC 3, E1
@@ -172,17 +171,28 @@ def settings(config: dict, prefix: str = "") -> dict[str, object]:
     return flat
 
 
+@cache
+def run_only_settings() -> tuple[str, ...]:
+    """Settings that say how many trials ran, from which seed or where, not what was picked.
+
+    The keys Hydra's job directory names leave out (``conf/config.yaml``): jobs that differ
+    only in them are one condition.
+    """
+    config = OmegaConf.load(resource_dir("conf") / "config.yaml")
+    return tuple(config.hydra.job.config.override_dirname.exclude_keys)
+
+
 def with_swept_settings(trials: pd.DataFrame, runs: dict[str, dict]) -> pd.DataFrame:
     """``trials`` plus a column (named by its dotted key) for each setting the jobs differ in beyond the conditions.
 
     A sweep over any setting (``robot.press_limit=3,10,20``) is then as many conditions,
     not one pooled sample.  Settings that follow from the condition columns (a material's
-    stem length, a strategy's yaw sweep) and :data:`NOT_CONDITIONS` add nothing.
+    stem length, a strategy's yaw sweep) and :func:`run_only_settings` add nothing.
     """
     per_job = pd.DataFrame.from_dict({job: settings(meta.get("config", {})) for job, meta in runs.items()}, orient="index")
     candidates = [
         key for key in per_job
-        if per_job[key].nunique(dropna=False) > 1 and not any(key == k or key.startswith(f"{k}.") for k in NOT_CONDITIONS)
+        if per_job[key].nunique(dropna=False) > 1 and not any(key == k or key.startswith(f"{k}.") for k in run_only_settings())
     ]
     if not candidates:
         return trials
