@@ -68,9 +68,16 @@ class Layout:
     def factors(self) -> list[str]:
         return [*self.rows, *([self.columns] if self.columns else [])]
 
-    def covering(self, varying: list[str]) -> Layout:
-        """This layout with rows added for conditions the sweep varied but the study's table did not."""
-        extra = tuple(f for f in varying if f not in self.factors)
+    def covering(self, trials: pd.DataFrame) -> Layout:
+        """This layout with rows added for conditions the sweep varied but the study's table did not.
+
+        A condition that follows from the table's own (E1's mean PL, set by the material)
+        adds no row: it would put each material on rows of its own, with nothing to compare.
+        """
+        extra = tuple(
+            f for f in varying(trials)
+            if f not in self.factors and trials.groupby(self.factors, dropna=False)[f].nunique(dropna=False).max() > 1
+        )
         return replace(self, rows=self.rows + extra)
 
 
@@ -541,13 +548,13 @@ def sections(results: Results) -> list[tuple[str, pd.DataFrame, Layout]]:
         return [("", trials, Layout("Picked mass per condition", tuple(names)))]
     layout = LAYOUTS[experiment]
     if layout.measure != "picking_error_g":
-        return [("", trials, layout.covering(varying(trials)))]
+        return [("", trials, layout.covering(trials))]
     training, targeted = trials[trials["target_mass_g"].isna()], trials[trials["target_mass_g"].notna()]
     chosen = []
     if not training.empty:
-        chosen.append(("training_", training, TRAINING_LAYOUT.covering(varying(training))))
+        chosen.append(("training_", training, TRAINING_LAYOUT.covering(training)))
     if not targeted.empty:
-        chosen.append(("", targeted, layout.covering(varying(targeted))))
+        chosen.append(("", targeted, layout.covering(targeted)))
     return chosen
 
 

@@ -172,6 +172,16 @@ def test_e1_table_has_aperture_rows_and_protrusion_columns(tmp_path):
     assert table.iloc[1].tolist() == [40, "8.500 ± 0.707 (2)", "5.500 ± 0.707 (2)"]
 
 
+def test_e1_mean_pl_that_follows_from_the_material_adds_no_rows(tmp_path):
+    config = {"experiment": {"name": "e1"}}
+    for number, (material, length) in enumerate([("plastic_herb", 15.0), ("plastic_herb_bare", 0.0)]):
+        write_job(tmp_path / f"{number}", [4.0, 5.0], config, experiment="e1", material=material, protrusion_length_mm=length)
+    report = write_report(tmp_path)
+    table = pd.read_csv(report.parent / "table.csv")
+    assert list(table.columns) == ["w (mm)", "plastic_herb (with protrusions)", "plastic_herb_bare (without protrusions)"]
+    assert len(pd.read_csv(report.parent / "comparisons.csv")) == 1  # with against without, at the one aperture
+
+
 def test_e6_reports_picking_error_training_picks_and_the_model(tmp_path):
     config = {"experiment": {"name": "e6"}}
     w = [20.0, 20.0, 30.0, 30.0, 40.0, 40.0]
