@@ -74,11 +74,13 @@ class Layout:
         A condition that follows from the table's own (E1's mean PL, set by the material)
         adds no row: it would put each material on rows of its own, with nothing to compare.
         """
-        extra = tuple(
-            f for f in varying(trials)
-            if f not in self.factors and trials.groupby(self.factors, dropna=False)[f].nunique(dropna=False).max() > 1
-        )
+        extra = tuple(f for f in varying(trials) if f not in self.factors and varies_within(trials, self.factors, f))
         return replace(self, rows=self.rows + extra)
+
+
+def varies_within(frame: pd.DataFrame, by: list[str], column: str) -> bool:
+    """Whether ``column`` takes more than one value among rows alike in ``by`` (else it follows from them)."""
+    return bool(frame.groupby(by, dropna=False)[column].nunique(dropna=False).max() > 1)
 
 
 # SPEC 5: the question each experiment answers, and the shape of its table.
@@ -204,7 +206,7 @@ def with_swept_settings(trials: pd.DataFrame, runs: dict[str, dict]) -> pd.DataF
     if not candidates:
         return trials
     conditions = trials.groupby("job")[list(CONDITIONS)].first().join(per_job[candidates])
-    swept = [key for key in candidates if conditions.groupby(list(CONDITIONS), dropna=False)[key].nunique(dropna=False).max() > 1]
+    swept = [key for key in candidates if varies_within(conditions, list(CONDITIONS), key)]
     return trials.join(per_job[swept], on="job") if swept else trials
 
 
