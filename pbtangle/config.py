@@ -10,6 +10,7 @@ schemas (type checking), and :func:`resolve` builds the typed objects, whose
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
@@ -265,12 +266,39 @@ def scaled_trials(count: int, *, _root_: DictConfig) -> int:
     return max(1, round(count * _root_.trials_scale))
 
 
+SQLITE = "sqlite:///"
+
+
+def continued_seed(seed: int, storage: str | None, study_name: str) -> int:
+    """An Optuna sampler's seed: ``seed`` plus the evaluations the stored study already holds.
+
+    TPE seeds its start-up draws afresh in every run, so a search continued from a
+    database with the preset's seed would repeat its first run's parameters.  Offsetting
+    by the study's length draws fresh ones, and stays reproducible from the database.
+    """
+    if not storage:
+        return seed
+    import optuna  # only calibration searches need it
+
+    if storage.startswith(SQLITE):  # its folder may not exist yet, as runs/ on a fresh clone
+        Path(storage.removeprefix(SQLITE)).parent.mkdir(parents=True, exist_ok=True)
+    try:
+        study = optuna.load_study(study_name=study_name, storage=storage)
+    except KeyError:  # a new study in this database
+        return seed
+    return seed + len(study.trials)
+
+
+RESOLVERS = {"scaled": scaled_trials, "continued_seed": continued_seed}
+
+
 def register() -> None:
     """Put the run schema in Hydra's ConfigStore; conf/config.yaml builds on it, so every
     YAML value is type-checked (and unknown keys refused) as Hydra composes."""
     ConfigStore.instance().store(name=SCHEMA_NAME, node=RunConfig)
-    if not OmegaConf.has_resolver("scaled"):
-        OmegaConf.register_new_resolver("scaled", scaled_trials)
+    for name, resolver in RESOLVERS.items():
+        if not OmegaConf.has_resolver(name):
+            OmegaConf.register_new_resolver(name, resolver)
 
 
 def build(node: Any) -> Any:

@@ -66,3 +66,25 @@ def test_a_descent_at_the_pile_s_step_with_resting_items_is_refused_naming_the_f
     with pytest.raises(ConfigError, match=r"^sim\.grip_refine_descent: .*sim\.rest_margin: null"):
         resolve(compose_config(["sim.grip_refine_descent=false"]))  # staples rest items beyond the plates' reach
     assert not resolve(compose_config(["sim.grip_refine_descent=false", "sim.rest_margin=null"])).sim.grip_refine_descent
+
+
+@pytest.mark.parametrize("preset", ["calibrate_staples", "calibrate_herbs"])
+def test_a_continued_calibration_search_draws_fresh_parameters(compose_config, tmp_path, preset):
+    """The sampler's seed is the preset's 0 for a new study and moves on by the study's length,
+    so a continued search does not re-run its first run's start-up draws.  The database's
+    folder need not exist (runs/ on a fresh clone)."""
+    import optuna
+
+    storage = f"sqlite:///{tmp_path / 'runs' / 'study.db'}"
+
+    def sampler_seed():
+        overrides = [f"experiment={preset}", f"hydra.sweeper.storage={storage}"]
+        return compose_config(overrides, with_hydra=True).hydra.sweeper.sampler.seed
+
+    assert compose_config([f"experiment={preset}"], with_hydra=True).hydra.sweeper.sampler.seed == 0
+    assert sampler_seed() == 0
+    study = optuna.create_study(study_name=preset, storage=storage)
+    for value in (3.0, 2.0, 1.0):
+        study.add_trial(optuna.trial.create_trial(value=value))
+    optuna.create_study(study_name="another_search", storage=storage).enqueue_trial({})
+    assert sampler_seed() == 3

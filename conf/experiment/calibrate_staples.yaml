@@ -9,7 +9,8 @@
 # 60 g) per evaluation, n_jobs evaluations at a time.
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
 # To continue a search in a later run, keep the Optuna study in a database and give each run
-# its own sweep dir (job numbers restart at 0); the report takes them all:
+# its own sweep dir (job numbers restart at 0); the sampler's seed moves on by the study's
+# length, so each run draws fresh parameters; the report takes all the dirs:
 #   ... hydra.sweeper.storage=sqlite:///runs/calibrate_staples.db hydra.sweep.dir=runs/cal/2
 #   python -m pbtangle.calibration runs/cal/1 runs/cal/2 --out docs/calibration/NAME
 defaults:
@@ -49,7 +50,8 @@ hydra:
     n_trials: 30
     n_jobs: 2                  # evaluations per batch: one per core with a parallel launcher
     sampler:
-      seed: 0
+      # 0 for a new study; a continued one adds the evaluations it holds (fresh draws)
+      seed: ${continued_seed:0,${hydra.sweeper.storage},${hydra.sweeper.study_name}}
     params:
       material.friction: interval(0.4, 0.6)          # steel on steel, HARDWARE.md μk 0.4-0.6
       material.plate_friction: interval(0.3, 0.6)    # steel on aluminium, EST
