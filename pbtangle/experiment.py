@@ -16,6 +16,7 @@ import csv
 import dataclasses
 import hashlib
 import json
+import os
 import subprocess
 import time
 from collections.abc import Iterator
@@ -123,8 +124,17 @@ def settled_pile(run: RunConfig, material, cache: Path | None) -> tuple[PileSnap
     return snapshot, time.perf_counter() - start
 
 
+CODE_VERSION_VARIABLE = "PBTANGLE_CODE_VERSION"
+
+
 def code_version() -> str:
-    """The git commit of the source (with +dirty), or the package version outside a checkout."""
+    """The git commit of the source (with +dirty), or the package version outside a checkout.
+
+    ``PBTANGLE_CODE_VERSION`` in the environment names it instead: a run from a copy
+    without git (``git archive``, a cluster's staged code) then still records its commit.
+    """
+    if os.environ.get(CODE_VERSION_VARIABLE):
+        return os.environ[CODE_VERSION_VARIABLE]
     root = Path(pbtangle.__file__).resolve().parent.parent
     try:
         commit = subprocess.run(

@@ -7,7 +7,17 @@ import pandas as pd
 import pytest
 
 from pbtangle.config import ConfigError, resolve
-from pbtangle.experiment import append_row, finished_trials, job_aperture, pile_key, run_trials, summary, trial_seed
+from pbtangle.experiment import (
+    CODE_VERSION_VARIABLE,
+    append_row,
+    code_version,
+    finished_trials,
+    job_aperture,
+    pile_key,
+    run_trials,
+    summary,
+    trial_seed,
+)
 from pbtangle.skill import make_model
 
 
@@ -87,3 +97,12 @@ def test_a_results_file_left_empty_by_a_killed_job_holds_no_trial(tmp_path):
     assert finished_trials(results) == set()
     append_row(results, {"trial": 0, "picked_mass_g": 1.5})
     assert finished_trials(results) == {0}
+
+
+def test_the_code_version_is_the_checkout_s_commit_unless_the_environment_names_it(monkeypatch):
+    """A run from a copy without git (git archive, a cluster's staged code) records the commit it is given."""
+    monkeypatch.delenv(CODE_VERSION_VARIABLE, raising=False)
+    checkout = code_version()
+    assert checkout and checkout != "abc1234"
+    monkeypatch.setenv(CODE_VERSION_VARIABLE, "abc1234")
+    assert code_version() == "abc1234"
