@@ -254,6 +254,7 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
         else:
             pile = Pile.rebuild(st.world, st.scene.container, material, base)
             pile.vibrate(run.scene, run.sim, rng)
+            pile.free_jams(run.sim, material)
         snapshot, physics = pile.snapshot(), st.world.physics_wall
     if path is not None:
         snapshot.save(path)

@@ -16,6 +16,9 @@ static body.
 Herbs on an open area are instead re-formed before every pick (SPEC 3): poured into
 the scene's re-forming box, settled, tipped out onto the area and settled again
 (:func:`reform`).
+
+Every formation ends by releasing items wedged into each other (:meth:`Pile.free_jams`):
+such a wedge holds still at the pile's step, but blows up at the grip's.
 """
 
 from __future__ import annotations
@@ -38,6 +41,15 @@ POUR_GAP = 0.002  # m between neighbouring items of a wave
 POUR_YAW_JITTER = math.radians(3.0)  # rad: lying items turn at most this far off the box's long side
 LANDED_SPEED = 0.05  # m/s: a wave has landed when its items are this slow
 CHECK_EVERY = 10  # steps between velocity checks while settling
+# An overlap between items deeper than half the thinnest feature (a blade, a wire) is no
+# resting contact: one part has passed into the other.  Wedged so under friction, it does
+# not come apart, and its contact force grows with the contact ERP: a 1.5 g wild rocket
+# pile with a lobe 0.53 mm into a stem held it at 0.11 N (7 times the pile's weight) at the
+# pile's step, and at the grip's finer steps at 1.5 N (ERP 0.025) to 16 N, when the strand
+# shot off at 32 m/s with the robot parked above (docs/herb_physics.md, "Wedged items").
+JAM_DEPTH = 0.5  # of the material's thinnest feature
+JAM_RELEASE_TIME = 0.1  # s stepped with the wedged links frictionless (the lobe came free in 40 ms)
+JAM_ROUNDS = 3  # release-and-settle rounds before a pile is left as it is
 
 
 @dataclass
@@ -121,6 +133,40 @@ class Pile:
             self.client.setGravity(0.0, 0.0, sim_gravity)
         return self.settle(sim)
 
+    def wedged_links(self, depth: float) -> set[tuple[int, int]]:
+        """(body, link) of every item part that overlaps another item deeper than ``depth`` (m)."""
+        items = set(self.bodies)
+        return {
+            part
+            for body in self.bodies
+            for cp in self.client.getContactPoints(bodyA=body)
+            if cp[2] in items and -cp[8] > depth
+            for part in ((cp[1], cp[3]), (cp[2], cp[4]))
+        }
+
+    def free_jams(self, sim: SimConfig, material) -> int:
+        """Release items wedged into each other (see ``JAM_DEPTH``) and let the pile settle again.
+
+        The wedged parts alone lose their friction for ``JAM_RELEASE_TIME``, so that the
+        contact pushes them apart as it would have before they jammed, and then get it
+        back.  Returns how many wedged parts were released (0 for a pile without any,
+        which is left untouched).
+        """
+        depth, freed = JAM_DEPTH * material.thinnest_feature, 0
+        for _ in range(JAM_ROUNDS):
+            wedged = self.wedged_links(depth)
+            if not wedged:
+                break
+            friction = {part: self.client.getDynamicsInfo(*part)[1] for part in wedged}
+            for body, link in wedged:
+                self.client.changeDynamics(body, link, lateralFriction=0.0)
+            self.world.step(self.world.steps_for(JAM_RELEASE_TIME))
+            for (body, link), value in friction.items():
+                self.client.changeDynamics(body, link, lateralFriction=value)
+            self.settle(sim)
+            freed += len(wedged)
+        return freed
+
     def follow_retiming(self, material) -> None:
         """Have ``material`` command its items' joint motors again whenever the world's step changes (``World.retimed``)."""
         self.world.retimed.append(lambda: material.command_joints(self.client, self.bodies))
@@ -177,6 +223,7 @@ class ReformResult:
     footprint: tuple[float, float]  # x, y extent of every item's base and links
     height: float  # highest point above the area's surface
     max_speed: float  # fastest item point seen while tipping (a blow-up check)
+    jams_freed: int = 0  # wedged contacts :meth:`Pile.free_jams` released on the area
 
 
 @dataclass(frozen=True)
@@ -344,6 +391,7 @@ def pour(world: World, container: Container, material, sim: SimConfig, rng: np.r
         world.step(world.steps_for(math.sqrt(2 * (POUR_DROP + height) / 9.81)))
         pile.settle(sim, bodies=wave, speed=LANDED_SPEED, max_time=0.3)
     pile.settle(sim)
+    pile.free_jams(sim, material)
     return pile
 
 
@@ -400,6 +448,9 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
 
     wall = time.perf_counter()
     settled = pile.settle(sim)
+    jams = pile.free_jams(sim, material)
+    if jams:
+        settled = pile.settle(sim)
     settle_wall = time.perf_counter() - wall
 
     points = np.concatenate([item_points(client, b) for b in pile.bodies])
@@ -417,5 +468,6 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
         footprint=(float(extent[0]), float(extent[1])),
         height=pile.top_z() - scene.container.floor_z,
         max_speed=max(fastest, settled.max_speed),
+        jams_freed=jams,
     )
     return pile

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from pbtangle.config import SceneConfig, SimConfig
-from pbtangle.materials.pile import POUR_GAP, Pile, item_points, lying_slots, pour, reform, wave_grid
+from pbtangle.config import SceneConfig, SimConfig, build, resolve
+from pbtangle.experiment import stage
+from pbtangle.materials.pile import JAM_DEPTH, POUR_GAP, Pile, item_points, lying_slots, pour, reform, wave_grid
 from pbtangle.materials.herbs import HerbMaterial
 from pbtangle.materials.staples import StapleMaterial
 from pbtangle.sim.assets import resource_dir
@@ -213,3 +214,23 @@ def test_strands_poured_lying_stay_inside_apart_and_repeat():
     assert overlap < 0.5 * small_herb_pile().thinnest_feature
     again = lying_pour(seed=1)
     assert again[0] == waves and np.array_equal(again[1], points)
+
+
+def test_a_lobe_wedged_into_a_stem_as_the_pile_formed_is_freed_and_the_pile_keeps_still_at_the_grip_s_steps(compose_config):
+    """Seed 0's first 1.5 g wild rocket pile settled with a lobe 0.53 mm into a stem (the lobes
+    are 0.5 mm thick), wedged there by friction.  Left so, the grip's finer steps shot a strand
+    off at 3.5 m/s within 130 ms with the robot parked above, and every pick of E6's smoke on
+    it blew up (docs/herb_physics.md, "Wedged items").  Freed, no part lies deeper in another
+    than half the thinnest feature, and the pile keeps still."""
+    run = resolve(compose_config(["material=wild_rocket", "scene=herb_area", "material.pile_mass=1.5"]))
+    material = build(run.material)
+    with stage(run) as st:
+        pile = reform(st.world, st.scene, material, run.sim, np.random.default_rng([0, 1, 0, 0]))
+        assert pile.formation.jams_freed > 0
+        assert not pile.wedged_links(JAM_DEPTH * material.thinnest_feature)
+        fastest = 0.0
+        with st.world.refined(run.sim.grip_refinement):
+            for _ in range(40):
+                st.robot.step(st.world.steps_for(0.005))
+                fastest = max(fastest, float(pile.speeds().max()))
+    assert fastest < 0.05
