@@ -14,6 +14,9 @@ parent's command-line overrides and ``experiment.part_overrides`` are passed dow
 fit that the skill refuses (mass does not increase with aperture) is recorded, and the
 parts that ``needs`` its model are skipped with the reason, in ``suite.json``.
 
+A ``run`` part may set its own ``sweep_limit`` (smoke's E6 keeps 3 apertures, so that each
+method trains on the 3 picks a fit needs).
+
 ``experiment.workers`` (default 1) runs that many parts at a time, each as soon as what it
 depends on has finished: a ``fit`` waits for the run it reads, a ``run`` with ``needs``
 for the fits that make those models (or, when they are made elsewhere, for every part
@@ -54,10 +57,9 @@ def run_suite(
         f"paired={str(run.paired).lower()}",
         f"models_dir={models_dir}",
         f"skill.kind={run.skill.kind}",
-        *([] if run.sweep_limit is None else [f"sweep_limit={run.sweep_limit}"]),
         *([] if run.pile_cache is None else [f"pile_cache={Path(run.pile_cache).resolve()}"]),
     ]
-    own = {"experiment", *map(key, shared)}
+    own = {"experiment", "sweep_limit", *map(key, shared)}
     passed = [o for o in user_overrides if key(o) not in own and not key(o).startswith(("hydra.", "experiment."))]
     if workers < 1:
         raise ConfigError(f"experiment.workers: {workers} must be at least 1")
@@ -68,7 +70,8 @@ def run_suite(
             missing = [m for m in part.get("needs", []) if not (models_dir / f"{m}.json").exists()]
             if missing:
                 return {"part": part["run"], "status": "skipped", "reason": f"no fitted model {', '.join(missing)}"}
-            limited = [] if run.sweep_limit is None else limited_sweep(part["run"], run.sweep_limit)
+            limit = part.get("sweep_limit", run.sweep_limit)
+            limited = [] if limit is None else [f"sweep_limit={limit}", *limited_sweep(part["run"], limit)]
             nested = [f"++experiment.workers={workers}"] if preset(part["run"]).get("experiment", {}).get("parts") else []
             run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed, *limited, *nested])
             return {"part": part["run"], "status": "done"}

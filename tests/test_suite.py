@@ -101,3 +101,16 @@ def test_a_suite_needs_at_least_one_worker(compose_config, tmp_path):
     run = resolve(compose_config([f"models_dir={tmp_path / 'models'}"]))
     with pytest.raises(ConfigError, match="experiment.workers"):
         run_suite(run, [{"run": "e1_protrusions"}], [], [], tmp_path, workers=0)
+
+
+def test_a_part_s_own_sweep_limit_replaces_the_suite_s(compose_config, tmp_path, monkeypatch):
+    """Smoke keeps 2 values of each axis, but E6 needs 3 apertures for a fit's 3 training picks."""
+    started = {}
+    monkeypatch.setattr("pbtangle.suite.run_part", lambda name, directory, overrides: started.setdefault(name, overrides))
+    monkeypatch.setattr("pbtangle.suite.write_report", lambda output: output)  # nothing ran, so nothing to report
+    run = resolve(compose_config(["sweep_limit=2", f"models_dir={tmp_path / 'models'}"]))
+    run_suite(run, [{"run": "e2_protrusion_length"}, {"run": "e6_train_wild_rocket", "sweep_limit": 3}], ["sweep_limit=2"], [], tmp_path)
+    assert "sweep_limit=2" in started["e2_protrusion_length"]
+    assert "material.protrusion_length:'6,8'" in started["e2_protrusion_length"][-1]
+    assert "sweep_limit=3" in started["e6_train_wild_rocket"] and "sweep_limit=2" not in started["e6_train_wild_rocket"]
+    assert "gripper.aperture:'20,30,40'" in started["e6_train_wild_rocket"][-1]

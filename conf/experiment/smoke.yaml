@@ -13,6 +13,7 @@ experiment:
     - run: e4_collision_free
     - run: e5_spread_direction
     - run: e6_mass_skill
+      sweep_limit: 3  # 3 apertures, one trial each: the 3 training picks a method's fit needs
     - run: e7_transfer
       needs: [e6_wild_rocket_gi, e6_wild_rocket_snp]
   part_overrides:

@@ -299,18 +299,20 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
 
 
 @pytest.mark.longest
-def test_a_short_fp_run_on_fresh_piles_never_blows_up_and_loses_no_strand(compose_config, tmp_path):
+@pytest.mark.parametrize("name", ["plastic_herb", "wild_rocket"])
+def test_a_short_fp_run_on_fresh_piles_never_blows_up_and_loses_no_strand(compose_config, tmp_path, name):
     """The suite's short version of issue #3's 100-trial run: FP, the command's default, at the
     herbs' own settings (2 cm/s descent, 300 grip iterations, 160 mm lift), two trials, each
-    pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, so this
-    checks the forming, the pick and the reading, not a tangle (183 s for both trials in an
-    idle CI; GI picks on 3 g piles took about twice as long a pick).  A plate passing into a
-    stem makes a pick invalid and is allowed here (its depth is measured in every trial); a
-    blow-up or a strand off the area is not.  Measured: both valid, the strand lifted,
-    0.079 mm.  Wild rocket's 1.5 g piles (3 strands) do not pass: trial 0 blew up (12.5 m/s,
-    a strand off the area).
+    pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, or three of
+    wild rocket, so this checks the forming, the pick and the reading more than a tangle
+    (183 s for both plastic trials in an idle CI; wild rocket's took 89 and 107 s each beside
+    one other job).  A plate passing into a stem makes a pick invalid and is allowed here (its
+    depth is measured in every trial); a blow-up or a strand off the area is not.  Measured:
+    all four valid, each lifting a strand, at most 0.079 mm (plastic) and 0.205 mm (wild
+    rocket).  Wild rocket's trial 0 blew up (12.5 m/s, a strand off the area) until piles
+    released their wedged items (docs/herb_physics.md, "Wedged items").
     """
-    overrides = ["material=plastic_herb", "scene=herb_area", "material.pile_mass=1.5", "trials=2", "seed=0"]
+    overrides = [f"material={name}", "scene=herb_area", "material.pile_mass=1.5", "trials=2", "seed=0"]
     rows = run_trials(compose_config([*overrides, f"pile_cache={tmp_path / 'piles'}"]), tmp_path / "run", progress=False)
     assert list(rows.trial) == [0, 1]
     for reason, penetration in zip(rows.invalid_reason.astype("string").fillna(""), rows.max_penetration_mm):
