@@ -1,7 +1,7 @@
 # @package _global_
 # Every preset, shrunk: one trial per condition, every strategy and material but at most
-# two values of the other sweep axes (three apertures for E6's fits), on small piles.  CI runs it (tests/test_smoke.py);
-# a quick look before a long run:
+# two values of the other sweep axes (three apertures for E6's fits), on small piles.  CI
+# runs it (tests/test_smoke.py); a quick look before a long run:
 #   python -m pbtangle experiment=smoke
 experiment:
   name: smoke
