@@ -45,10 +45,11 @@ CHECK_EVERY = 10  # steps between velocity checks while settling
 # resting contact: one part has passed into the other.  Wedged so under friction, it does
 # not come apart, and its contact force grows with the contact ERP: a 1.5 g wild rocket
 # pile with a lobe 0.53 mm into a stem held it at 0.11 N (7 times the pile's weight) at the
-# pile's step, and at the grip's finer steps at 1.5 N (ERP 0.025) to 16 N, when the strand
-# shot off at 32 m/s with the robot parked above (docs/herb_physics.md, "Wedged items").
+# pile's step, and at the grip's finer steps at 1.5 N (ERP 0.025) to 16 N (ERP 0.8), when
+# the strand shot off at 3.5 m/s with the robot parked above; every pick on that pile blew
+# up, at 19-32 m/s (docs/herb_physics.md, "Wedged items").
 JAM_DEPTH = 0.5  # of the material's thinnest feature
-JAM_RELEASE_TIME = 0.1  # s stepped with the wedged links frictionless (the lobe came free in 40 ms)
+JAM_RELEASE_TIME = 0.1  # s stepped with the wedged links frictionless (that lobe was out within 20 ms, at rest by 80)
 JAM_ROUNDS = 3  # release-and-settle rounds before a pile is left as it is
 
 
@@ -223,7 +224,7 @@ class ReformResult:
     footprint: tuple[float, float]  # x, y extent of every item's base and links
     height: float  # highest point above the area's surface
     max_speed: float  # fastest item point seen while tipping (a blow-up check)
-    jams_freed: int = 0  # wedged contacts :meth:`Pile.free_jams` released on the area
+    jams_freed: int = 0  # wedged item parts :meth:`Pile.free_jams` released on the area
 
 
 @dataclass(frozen=True)
