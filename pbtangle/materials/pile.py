@@ -69,6 +69,7 @@ class Pile:
     bodies: list[int]
     masses: np.ndarray
     formation: ReformResult | None = None  # how :func:`reform` made it (None: poured in place or rebuilt)
+    jams_freed: int = 0  # wedged item parts :meth:`free_jams` has released in this pile
 
     @property
     def client(self):
@@ -151,7 +152,7 @@ class Pile:
         The wedged parts alone lose their friction for ``JAM_RELEASE_TIME``, so that the
         contact pushes them apart as it would have before they jammed, and then get it
         back.  Returns how many wedged parts were released (0 for a pile without any,
-        which is left untouched).
+        which is left untouched), and counts them in ``jams_freed``.
         """
         depth, freed = JAM_DEPTH * material.thinnest_feature, 0
         for _ in range(JAM_ROUNDS):
@@ -166,6 +167,7 @@ class Pile:
                 self.client.changeDynamics(body, link, lateralFriction=value)
             self.settle(sim)
             freed += len(wedged)
+        self.jams_freed += freed
         return freed
 
     def follow_retiming(self, material) -> None:
@@ -224,7 +226,7 @@ class ReformResult:
     footprint: tuple[float, float]  # x, y extent of every item's base and links
     height: float  # highest point above the area's surface
     max_speed: float  # fastest item point seen while tipping (a blow-up check)
-    jams_freed: int = 0  # wedged item parts :meth:`Pile.free_jams` released on the area
+    jams_freed: int = 0  # wedged item parts :meth:`Pile.free_jams` released, in the box and on the area
 
 
 @dataclass(frozen=True)
@@ -449,8 +451,7 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
 
     wall = time.perf_counter()
     settled = pile.settle(sim)
-    jams = pile.free_jams(sim, material)
-    if jams:
+    if pile.free_jams(sim, material):
         settled = pile.settle(sim)
     settle_wall = time.perf_counter() - wall
 
@@ -469,6 +470,6 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
         footprint=(float(extent[0]), float(extent[1])),
         height=pile.top_z() - scene.container.floor_z,
         max_speed=max(fastest, settled.max_speed),
-        jams_freed=jams,
+        jams_freed=poured.jams_freed + pile.jams_freed,
     )
     return pile
