@@ -43,7 +43,7 @@ from pbtangle.trial import TrialRecord, run_pick
 
 TRIALS_FILE = "trials.csv"
 RUN_FILE = "run.json"
-SNAPSHOT_FORMAT = 6  # bump when PileSnapshot or the way piles form changes (6: herb links in PyBullet's order), so old caches are not read
+SNAPSHOT_FORMAT = 7  # bump when PileSnapshot or the way piles form changes (7: wedged items released), so old caches are not read
 PICK_ONLY_SETTINGS = (
     "grip_substeps", "grip_solver_iterations", "grip_contact_erp", "grip_split_impulse", "grip_erp_ramp",
     "grip_refine_descent", "rest_margin", "wake_travel", "wake_check_time", "rest_after", "wake_force")
