@@ -27,13 +27,6 @@ PARKED_TIME = 0.2  # s stepped at the grip's settings
 CHECK = 0.005  # s between speed checks
 
 
-def deepest_item_overlap(pile: Pile) -> float:
-    """Deepest overlap (m) between two items of ``pile``."""
-    items = set(pile.bodies)
-    depths = [-cp[8] for body in pile.bodies for cp in pile.client.getContactPoints(bodyA=body) if cp[2] in items]
-    return max([0.0, *depths])
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--trials", type=int, default=10)
@@ -54,7 +47,7 @@ def main() -> None:
                 pile = Pile.rebuild(st.world, st.scene.container, material, base)
                 pile.vibrate(run.scene, run.sim, rng)
                 freed = pile.free_jams(run.sim, material)
-            overlap = deepest_item_overlap(pile)
+            overlap = max([0.0, *(-cp[8] for cp in pile.item_contacts())])
             fastest = 0.0
             with st.world.refined(run.sim.grip_refinement):
                 for _ in range(round(PARKED_TIME / CHECK)):

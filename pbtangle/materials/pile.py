@@ -135,16 +135,14 @@ class Pile:
             self.client.setGravity(0.0, 0.0, sim_gravity)
         return self.settle(sim)
 
+    def item_contacts(self) -> list[tuple]:
+        """Bullet's contact points between two items of the pile (each pair seen from both sides)."""
+        items = set(self.bodies)
+        return [cp for body in self.bodies for cp in self.client.getContactPoints(bodyA=body) if cp[2] in items]
+
     def wedged_links(self, depth: float) -> set[tuple[int, int]]:
         """(body, link) of every item part that overlaps another item deeper than ``depth`` (m)."""
-        items = set(self.bodies)
-        return {
-            part
-            for body in self.bodies
-            for cp in self.client.getContactPoints(bodyA=body)
-            if cp[2] in items and -cp[8] > depth
-            for part in ((cp[1], cp[3]), (cp[2], cp[4]))
-        }
+        return {part for cp in self.item_contacts() if -cp[8] > depth for part in ((cp[1], cp[3]), (cp[2], cp[4]))}
 
     def free_jams(self, sim: SimConfig, material) -> int:
         """Release items wedged into each other (see ``JAM_DEPTH``) and let the pile settle again.
