@@ -19,8 +19,7 @@ import numpy as np
 from hydra import compose, initialize_config_dir
 
 from pbtangle.config import build, register, resolve
-from pbtangle.experiment import settled_pile, stage, trial_seed
-from pbtangle.materials.pile import Pile, reform
+from pbtangle.experiment import prepare_pile, settled_pile, stage, trial_seed
 from pbtangle.sim.assets import resource_dir
 
 PARKED_TIME = 0.2  # s stepped at the grip's settings
@@ -38,15 +37,8 @@ def main() -> None:
     material = build(run.material)
     base = None if run.scene.kind == "open_area" else settled_pile(run, material, None)[0]
     for trial in range(args.trials):
-        rng = np.random.default_rng([*trial_seed(run, trial), 0])
         with stage(run, material.deformable) as st:
-            if base is None:
-                pile = reform(st.world, st.scene, material, run.sim, rng)
-                freed = pile.formation.jams_freed
-            else:
-                pile = Pile.rebuild(st.world, st.scene.container, material, base)
-                pile.vibrate(run.scene, run.sim, rng)
-                freed = pile.free_jams(run.sim, material)
+            pile = prepare_pile(st, run, material, base, np.random.default_rng([*trial_seed(run, trial), 0]))
             overlap = max([0.0, *(-cp[8] for cp in pile.item_contacts())])
             fastest = 0.0
             with st.world.refined(run.sim.grip_refinement):
@@ -55,7 +47,7 @@ def main() -> None:
                     fastest = max(fastest, float(pile.speeds().max()))
         print(
             f"trial {trial}: {len(pile.bodies)} items, deepest item overlap {overlap * 1e3:.3f} mm, "
-            f"{freed} wedged parts freed, fastest item parked at the grip's settings {fastest:.3f} m/s",
+            f"{pile.jams_freed} wedged parts freed, fastest item parked at the grip's settings {fastest:.3f} m/s",
             flush=True,
         )
 

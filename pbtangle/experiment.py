@@ -235,6 +235,16 @@ def trial_seed(run: RunConfig, trial: int) -> list[int]:
     return [run.seed, 1, trial, int(hashlib.sha256(condition.encode()).hexdigest()[:8], 16)]
 
 
+def prepare_pile(st: Stage, run: RunConfig, material, base: PileSnapshot | None, rng: np.random.Generator) -> Pile:
+    """A trial's pile in ``st``'s world, prepared as the rig does: re-formed on an open area, or ``base`` vibrated in the box."""
+    if st.scene.reform is not None:
+        return reform(st.world, st.scene, material, run.sim, rng)
+    pile = Pile.rebuild(st.world, st.scene.container, material, base)
+    pile.vibrate(run.scene, run.sim, rng)
+    pile.free_jams(run.sim, material)
+    return pile
+
+
 def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, cache: Path | None) -> tuple[PileSnapshot, float]:
     """Trial ``trial``'s pile as the rig prepares it (from the cache when it exists), and the physics wall time it took.
 
@@ -247,14 +257,8 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
     path = None if cache is None else cache / f"{material.name}-{pile_key(run)}-trial-{'-'.join(map(str, seed))}.npz"
     if path is not None and path.exists():
         return PileSnapshot.load(path), 0.0
-    rng = np.random.default_rng([*seed, 0])
     with stage(run, material.deformable) as st:
-        if st.scene.reform is not None:
-            pile = reform(st.world, st.scene, material, run.sim, rng)
-        else:
-            pile = Pile.rebuild(st.world, st.scene.container, material, base)
-            pile.vibrate(run.scene, run.sim, rng)
-            pile.free_jams(run.sim, material)
+        pile = prepare_pile(st, run, material, base, np.random.default_rng([*seed, 0]))
         snapshot, physics = pile.snapshot(), st.world.physics_wall
     if path is not None:
         snapshot.save(path)

@@ -69,7 +69,7 @@ class Pile:
     bodies: list[int]
     masses: np.ndarray
     formation: ReformResult | None = None  # how :func:`reform` made it (None: poured in place or rebuilt)
-    jams_freed: int = 0  # wedged item parts :meth:`free_jams` has released in this pile
+    jams_freed: int = 0  # wedged item parts :meth:`free_jams` has released (re-formed: in the box too)
 
     @property
     def client(self):
@@ -149,8 +149,8 @@ class Pile:
 
         The wedged parts alone lose their friction for ``JAM_RELEASE_TIME``, so that the
         contact pushes them apart as it would have before they jammed, and then get it
-        back.  Returns how many wedged parts were released (0 for a pile without any,
-        which is left untouched), and counts them in ``jams_freed``.
+        back.  Returns how many wedged parts this call released (0 for a pile without any,
+        which is left untouched); ``jams_freed`` counts them over the pile's forming.
         """
         depth, freed = JAM_DEPTH * material.thinnest_feature, 0
         for _ in range(JAM_ROUNDS):
@@ -224,7 +224,6 @@ class ReformResult:
     footprint: tuple[float, float]  # x, y extent of every item's base and links
     height: float  # highest point above the area's surface
     max_speed: float  # fastest item point seen while tipping (a blow-up check)
-    jams_freed: int = 0  # wedged item parts :meth:`Pile.free_jams` released, in the box and on the area
 
 
 @dataclass(frozen=True)
@@ -427,7 +426,7 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
     pour_wall, pour_time = time.perf_counter() - wall, world.sim_time - start
 
     wall, start = time.perf_counter(), world.sim_time
-    pile = Pile(world, scene.container, poured.bodies, poured.masses)
+    pile = Pile(world, scene.container, poured.bodies, poured.masses, jams_freed=poured.jams_freed)
     fastest = 0.0
 
     def held(body: int) -> bool:
@@ -450,7 +449,7 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
     wall = time.perf_counter()
     settled = pile.settle(sim)
     if pile.free_jams(sim, material):
-        settled = pile.settle(sim)
+        settled = pile.settle(sim)  # the record of how the pile ended
     settle_wall = time.perf_counter() - wall
 
     points = np.concatenate([item_points(client, b) for b in pile.bodies])
@@ -468,6 +467,5 @@ def reform(world: World, scene: Scene, material, sim: SimConfig, rng: np.random.
         footprint=(float(extent[0]), float(extent[1])),
         height=pile.top_z() - scene.container.floor_z,
         max_speed=max(fastest, settled.max_speed),
-        jams_freed=poured.jams_freed + pile.jams_freed,
     )
     return pile

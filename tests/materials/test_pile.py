@@ -226,7 +226,7 @@ def test_a_lobe_wedged_into_a_stem_as_the_pile_formed_is_freed_and_the_pile_keep
     material = build(run.material)
     with stage(run) as st:
         pile = reform(st.world, st.scene, material, run.sim, np.random.default_rng([0, 1, 0, 0]))
-        assert pile.formation.jams_freed > 0
+        assert pile.jams_freed > 0
         assert not pile.wedged_links(JAM_DEPTH * material.thinnest_feature)
         fastest = 0.0
         with st.world.refined(run.sim.grip_refinement):
