@@ -179,7 +179,8 @@ class HerbMaterial:
     squash_stiffness: float | None = None  # N/m: how hard a strand gives under a plate (materials/squash.py); None: rigid plates
     squash_damping: float | None = None  # N s/m, with it
     rolling_friction: float = 1e-5  # m: Bullet's rolling resistance (times the other surface's friction); 0: a round stem rolls for ever
-    spin_inertia: float = 10.0  # a link's moment of inertia about its own axis, times its shape's (see :meth:`_weight_spin`)
+    spin_inertia: float = 10.0  # a link's moment of inertia about its own axis, times its shape's (see :meth:`_weight_inertia`)
+    bend_inertia: float = 10.0  # and about the two axes across it
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
     bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check
@@ -254,6 +255,7 @@ class HerbMaterial:
         check_squash(self.squash_stiffness, self.squash_damping)
         require(self.rolling_friction >= 0, "material.rolling_friction", "must be >= 0 m")
         require(self.spin_inertia >= 1, "material.spin_inertia", f"{self.spin_inertia} must be at least 1 (1: the shape's own inertia)")
+        require(self.bend_inertia >= 1, "material.bend_inertia", f"{self.bend_inertia} must be at least 1 (1: the shape's own inertia)")
         require(0 < self.bulk_packing <= 1, "material.bulk_packing", "must be in (0, 1]")
 
     # --- the strands ------------------------------------------------------------------
@@ -506,24 +508,32 @@ class HerbMaterial:
                 client.setCollisionFilterPair(body, body, link, other, 0)
         for link in range(-1, len(links)):
             client.changeDynamics(body, link, lateralFriction=item_surface(self.friction), rollingFriction=self.rolling_friction)
-            self._weight_spin(client, body, link)
+            self._weight_inertia(client, body, link)
         # Every joint starts with a default velocity motor: replace it by the stiffness motor.
         self._command_stiffness(client, body, links)
         soft.attach(client, body, [self._create_leaf(client, body, leaf, density, len(links)) for leaf in leaves])
         return body
 
-    def _weight_spin(self, client: BulletClient, body: int, link: int) -> None:
-        """Multiply the link's inertia about its own (z) axis by ``spin_inertia``.
+    def _weight_inertia(self, client: BulletClient, body: int, link: int) -> None:
+        """Multiply the link's inertia about its own (z) axis by ``spin_inertia`` and across it by ``bend_inertia``.
 
-        With its shape's own inertia a stem that rolls fast, as one sliding down the tipped box
-        does, sinks millimetres into what it lies on and is thrown off it: PyBullet's
-        multibodies (not its maximal-coordinate bodies) fail so when the inertia about a
-        body's own axis is as small as a thin stem's (docs/herb_physics.md, "Rolling stems").
-        The cost: a stem rolls down a slope at 1.67 / (1 + 0.67 spin_inertia) of its
-        acceleration at 1 (0.22 at 10), since Bullet gives a capsule 0.67 m r^2 about its axis.
+        Both are numerical stabilisers, not material properties (docs/herb_physics.md).
+        With its shape's own inertia about its axis, a stem that rolls fast, as one sliding
+        down the tipped box does, sinks millimetres into what it lies on and is thrown off
+        it: PyBullet's multibodies (not its maximal-coordinate bodies) fail so when that
+        inertia is as small as a thin stem's ("Rolling stems").  The cost: a stem rolls down
+        a slope at 1.67 / (1 + 0.67 spin_inertia) of its acceleration at 1 (0.22 at 10),
+        since Bullet gives a capsule 0.67 m r^2 about its axis.
+        Across it: a plate pressing near a link's end meets, through the link's small
+        inertia, a quarter of its mass, some 500-1,600 times lighter than the 8 g plate.
+        Bullet starts each step's solve of a multibody contact from nothing (no warm start),
+        and 300 Gauss-Seidel iterations do not converge on that ratio: squeezed links passed
+        1-2 mm into a plate ("Squeezed links").  Ten times the inertia across triples the
+        link end's mass to the solver; a strand's swing about a held end hardly changes (own
+        inertia is about 1 / (4 n^2) of it for n links).
         """
         ix, iy, iz = client.getDynamicsInfo(body, link)[2]
-        client.changeDynamics(body, link, localInertiaDiagonal=[ix, iy, iz * self.spin_inertia])
+        client.changeDynamics(body, link, localInertiaDiagonal=[ix * self.bend_inertia, iy * self.bend_inertia, iz * self.spin_inertia])
 
     def body_links(self, strand: Strand) -> list[Link]:
         """The links of the strand's multibody in PyBullet's order: every part but the base,

@@ -111,14 +111,35 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
     needed has not been measured beyond these eight piles, all valid at either setting.
     The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
-    now form at 150); the pick runs inside the grip's settings all the same.
+    now form at 150), and with the links' own inertia across them (``material.bend_inertia=1``;
+    at the default the stems land otherwise and the tips reach the area); the pick runs
+    inside the grip's settings all the same.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
+    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50",
+                 "material.bend_inertia=1"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 6, "test", cache=tmp_path)
     assert record.tip_height_mm > 1.5, "the scene changed: the plate tips no longer stop on a stem"
     assert record.valid, record.invalid_reason  # no blow-up, nothing off the area, no plate passed half a stem
+
+
+def test_a_link_squeezed_between_the_plates_is_held_without_passing_into_a_plate(compose_config, tmp_path):
+    """GI at w = 30 mm on E6's first 1.5 g plastic pile (seed 0, trial 0, a single strand).
+    With the links' own inertia across them (``material.bend_inertia=1``) the plates closed
+    on the stem's end link between one plate's face and the other's edge, and the link was
+    pushed into a plate at 1.3 m/s against 0.2-1.5 N of contact force, 1.11 mm deep (bound
+    0.6 mm): Bullet's solver, never warm-started on a multibody contact, does not converge
+    on a link end hundreds of times lighter than a plate (docs/herb_physics.md, "Squeezed
+    links").  At the default ten times (the pile forms otherwise too) the pick is valid,
+    0.093 mm deep at most, and lifts the strand.
+    """
+    overrides = ["scene=herb_area", "material=plastic_herb", "material.pile_mass=1.5", "seed=0", "strategy=gi", "gripper.aperture=30"]
+    run = resolve(compose_config(overrides))
+    material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
+    record = one_trial(run, material, strategy, camera, None, 0, "test", cache=tmp_path)
+    assert record.valid, record.invalid_reason  # no blow-up, nothing off the area, no plate passed half a stem
+    assert record.n_lifted == 1
 
 
 def test_protrusions_are_present_or_absent_as_configured(material):
@@ -372,9 +393,10 @@ def test_a_stem_rolling_down_a_slope_stays_on_it(material):
     assert deepest > 1 * MM and fastest > 2.0
 
 
-def test_spin_inertia_below_the_shape_s_own_stops_naming_the_field():
-    with pytest.raises(ConfigError, match="material.spin_inertia"):
-        HerbMaterial(spin_inertia=0.5)
+@pytest.mark.parametrize("field", ["spin_inertia", "bend_inertia"])
+def test_an_inertia_factor_below_the_shape_s_own_stops_naming_the_field(field):
+    with pytest.raises(ConfigError, match=f"material.{field}"):
+        HerbMaterial(**{field: 0.5})
 
 
 # --- soft leaves (material.soft_leaves) ---------------------------------------------
