@@ -92,8 +92,6 @@ def training_data(apertures_mm, masses_g) -> tuple[np.ndarray, np.ndarray]:
         raise SkillError(f"{len(apertures)} training picks: at least {MIN_TRAINING_PICKS} are needed")
     if np.any(apertures <= 0.0) or np.any(apertures > MAX_APERTURE_MM):
         raise SkillError(f"training apertures must lie in (0, {MAX_APERTURE_MM}] mm, got {apertures.min():g}-{apertures.max():g} mm")
-    if np.any(masses < 0.0):
-        raise SkillError("a picked mass is negative")
     if len(np.unique(apertures)) < 2:
         raise SkillError(f"all training picks are at {apertures[0]:g} mm: a mass-aperture model needs at least two apertures")
     return apertures, masses

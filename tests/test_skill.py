@@ -172,6 +172,15 @@ def test_training_picks_no_model_can_use_are_refused(apertures, masses, message)
         make_model("linear").fit(apertures, masses, "staples")
 
 
+@pytest.mark.parametrize("kind", ["linear", "monotone"])
+def test_an_empty_pick_read_below_zero_still_trains_the_model(kind):
+    """A tared load cell reads either side of zero (pbtangle/scale.py): an empty herb pick can
+    read -0.2 g, a measurement like any other.  The smoke's E6 fits were refused for it."""
+    model = make_model(kind).fit([20.0, 20.0, 30.0, 40.0], [-0.2, 0.0, 1.0, 2.2], "plastic_herb")
+    choice = model.aperture_for(1.0)
+    assert 20.0 < choice.aperture_mm < 40.0 and not choice.clipped
+
+
 def test_an_unfitted_model_says_so():
     with pytest.raises(SkillError, match="not fitted"):
         make_model("monotone").aperture_for(10.0)
