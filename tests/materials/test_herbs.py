@@ -131,10 +131,11 @@ def test_a_link_squeezed_between_the_plates_is_held_without_passing_into_a_plate
     pushed into a plate at 1.3 m/s against 0.2-1.5 N of contact force, 1.11 mm deep (bound
     0.6 mm): Bullet's solver, never warm-started on a multibody contact, does not converge
     on a link end hundreds of times lighter than a plate (docs/herb_physics.md, "Squeezed
-    links").  At the default ten times (the pile forms otherwise too) the pick is valid,
-    0.093 mm deep at most, and lifts the strand.
+    links").  At ten times (the pile forms otherwise too) the pick is valid, 0.093 mm deep
+    at most, and lifts the strand.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb", "material.pile_mass=1.5", "seed=0", "strategy=gi", "gripper.aperture=30"]
+    overrides = ["scene=herb_area", "material=plastic_herb", "material.pile_mass=1.5", "seed=0", "strategy=gi", "gripper.aperture=30",
+                 "material.bend_inertia=10"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 0, "test", cache=tmp_path)
