@@ -111,12 +111,9 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
     needed has not been measured beyond these eight piles, all valid at either setting.
     The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
-    now form at 150), and with the links' own inertia across them (``material.bend_inertia=1``;
-    at the default the stems land otherwise and the tips reach the area); the pick runs
-    inside the grip's settings all the same.
+    now form at 150); the pick runs inside the grip's settings all the same.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50",
-                 "material.bend_inertia=1"]
+    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 6, "test", cache=tmp_path)
