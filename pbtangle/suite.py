@@ -14,8 +14,10 @@ parent's command-line overrides and ``experiment.part_overrides`` are passed dow
 fit that the skill refuses (mass does not increase with aperture) is recorded, and the
 parts that ``needs`` its model are skipped with the reason, in ``suite.json``.
 
-A ``run`` part may set its own ``sweep_limit`` (smoke's E6 keeps 3 apertures, so that each
-method trains on the 3 picks a fit needs).
+A ``run`` part may set its own ``sweep_limit`` (smoke's E6 and E7 pick at one target mass
+each), ``min_sweep``, the fewest values of each axis it keeps under any limit (E6's
+training keeps 3 apertures, the 3 picks a method's fit needs), and ``overrides`` of its
+own, after ``experiment.part_overrides`` (smoke grips herbs more cheaply than staples).
 
 ``experiment.workers`` (default 1) runs that many parts at a time, each as soon as what it
 depends on has finished: a ``fit`` waits for the run it reads, a ``run`` with ``needs``
@@ -71,9 +73,12 @@ def run_suite(
             if missing:
                 return {"part": part["run"], "status": "skipped", "reason": f"no fitted model {', '.join(missing)}"}
             limit = part.get("sweep_limit", run.sweep_limit)
+            if limit is not None:
+                limit = max(limit, part.get("min_sweep", 1))
             limited = [] if limit is None else [f"sweep_limit={limit}", *limited_sweep(part["run"], limit)]
             nested = [f"++experiment.workers={workers}"] if preset(part["run"]).get("experiment", {}).get("parts") else []
-            run_part(part["run"], output / part["run"], [*shared, *part_overrides, *passed, *limited, *nested])
+            own_overrides = part.get("overrides", [])
+            run_part(part["run"], output / part["run"], [*shared, *part_overrides, *own_overrides, *passed, *limited, *nested])
             return {"part": part["run"], "status": "done"}
         try:
             path = fit_part(part["fit"], output, models_dir, run.skill.kind)

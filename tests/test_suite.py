@@ -114,3 +114,29 @@ def test_a_part_s_own_sweep_limit_replaces_the_suite_s(compose_config, tmp_path,
     assert "material.protrusion_length:'6,8'" in started["e2_protrusion_length"][-1]
     assert "sweep_limit=3" in started["e6_train_wild_rocket"] and "sweep_limit=2" not in started["e6_train_wild_rocket"]
     assert "gripper.aperture:'20,30,40'" in started["e6_train_wild_rocket"][-1]
+
+
+def test_a_training_part_keeps_the_apertures_a_fit_needs_under_a_smaller_limit(compose_config, tmp_path, monkeypatch):
+    """E6's smoke picks at one target mass (sweep_limit 1), but its training keeps 3 apertures (``min_sweep``)."""
+    started = {}
+    monkeypatch.setattr("pbtangle.suite.run_part", lambda name, directory, overrides: started.setdefault(name, overrides))
+    monkeypatch.setattr("pbtangle.suite.write_report", lambda output: output)
+    run = resolve(compose_config(["sweep_limit=1", f"models_dir={tmp_path / 'models'}"]))
+    parts = [{"run": "e6_train_plastic_herb", "min_sweep": 3}, {"run": "e2_protrusion_length", "min_sweep": 3}, {"run": "e1_protrusions"}]
+    run_suite(run, parts, ["sweep_limit=1"], [], tmp_path)
+    assert "gripper.aperture:'20,30,40'" in started["e6_train_plastic_herb"][-1] and "sweep_limit=3" in started["e6_train_plastic_herb"]
+    assert "material.protrusion_length:'6,8,10'" in started["e2_protrusion_length"][-1]
+    assert "gripper.aperture:'20'" in started["e1_protrusions"][-1] and "sweep_limit=1" in started["e1_protrusions"]
+
+
+def test_a_part_s_own_overrides_follow_the_suite_s_and_yield_to_the_command_line(compose_config, tmp_path, monkeypatch):
+    """Smoke grips its herb parts more cheaply than its staple parts; what the user typed still wins."""
+    started = {}
+    monkeypatch.setattr("pbtangle.suite.run_part", lambda name, directory, overrides: started.setdefault(name, overrides))
+    monkeypatch.setattr("pbtangle.suite.write_report", lambda output: output)
+    run = resolve(compose_config([f"models_dir={tmp_path / 'models'}"]))
+    parts = [{"run": "e1_protrusions", "overrides": ["sim.grip_substeps=4", "robot.lift_height=40"]}, {"run": "e2_protrusion_length"}]
+    run_suite(run, parts, ["robot.lift_height=60"], ["robot.lift_height=20"], tmp_path)
+    herbs, staples = started["e1_protrusions"], started["e2_protrusion_length"]
+    assert herbs.index("robot.lift_height=20") < herbs.index("robot.lift_height=40") < herbs.index("robot.lift_height=60")
+    assert "sim.grip_substeps=4" in herbs and "sim.grip_substeps=4" not in staples

@@ -13,11 +13,13 @@ experiment:
   question: does SnP lower the error of mass-constrained picking?
   parts:
     - run: e6_train_plastic_herb
+      min_sweep: 3  # a fit needs 3 training picks: a shrunk run (sweep_limit, smoke) keeps 3 apertures
     - fit: {results: e6_train_plastic_herb, where: {strategy: gi}, model: e6_plastic_herb_gi, material: plastic_herb}
     - fit: {results: e6_train_plastic_herb, where: {strategy: snp}, model: e6_plastic_herb_snp, material: plastic_herb}
     - run: e6_target_plastic_herb
       needs: [e6_plastic_herb_gi, e6_plastic_herb_snp]
     - run: e6_train_wild_rocket
+      min_sweep: 3  # a fit needs 3 training picks: a shrunk run (sweep_limit, smoke) keeps 3 apertures
     - fit: {results: e6_train_wild_rocket, where: {strategy: gi}, model: e6_wild_rocket_gi, material: wild_rocket}
     - fit: {results: e6_train_wild_rocket, where: {strategy: snp}, model: e6_wild_rocket_snp, material: wild_rocket}
     - run: e6_target_wild_rocket

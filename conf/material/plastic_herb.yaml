@@ -40,9 +40,9 @@ spin_inertia: 10.0           # a link's inertia about its own axis, times its sh
                              # PyBullet's multibodies stable. A stem rolling fast with its shape's inertia sinks into what
                              # it lies on and is thrown (a bare stem on a 20 deg slope: 5.4 mm deep, 14 m/s); at 10, 0.01 mm.
                              # It rolls down a slope at 0.22 of its acceleration with the shape's inertia (docs/herb_physics.md, "Rolling stems")
-bend_inertia: 1.0            # and across it, times its shape's (a stabiliser too). 10 lets the solver hold a link squeezed between
-                             # the plates (at 1x, E6's picks on 1.5 g piles passed 1-2 mm into a plate), but the suite's herb picks
-                             # then took about twice the wall; off until that cost is understood (docs/herb_physics.md, "Squeezed links")
+bend_inertia: 10.0           # and across it, times its shape's: NOT a material property either, but what lets the solver hold
+                             # a link squeezed between the plates (at 1x, E6's picks on 1.5 g piles passed 1-2 mm into a plate;
+                             # docs/herb_physics.md, "Squeezed links")
 identical_strands: true      # SPEC 3
 seed: 0                      # fixed: the product's protrusion pattern, not a batch
 bulk_packing: 0.03           # solid fraction of a loose pile, EST: only for the fit-in-box check

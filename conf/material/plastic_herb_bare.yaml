@@ -27,7 +27,7 @@ squash_stiffness: 2.0e5      # N/m a contact point, EST: Hertz line contact of a
 squash_damping: 80.0         # N s/m: critical for a plate (8 g) on that spring, 2 sqrt(k m): a plate does not bounce on a stem
 rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
 spin_inertia: 10.0           # as plastic_herb: PyBullet's multibodies need it (docs/herb_physics.md, "Rolling stems")
-bend_inertia: 1.0            # as plastic_herb (docs/herb_physics.md, "Squeezed links")
+bend_inertia: 10.0           # as plastic_herb: the solver needs it to hold a squeezed link (docs/herb_physics.md, "Squeezed links")
 identical_strands: true      # SPEC 3
 seed: 0
 bulk_packing: 0.03           # EST: only for the fit-in-box check

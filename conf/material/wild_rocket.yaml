@@ -38,7 +38,7 @@ squash_stiffness: 2.0e5      # N/m a contact point, EST: Hertz line contact of a
 squash_damping: 80.0         # N s/m: critical for a plate (8 g) on that spring, 2 sqrt(k m): a plate does not bounce on a stem
 rolling_friction: 1.0e-5      # m, EST: as plastic_herb (a round stem must stop rolling)
 spin_inertia: 10.0           # as plastic_herb: PyBullet's multibodies need it (docs/herb_physics.md, "Rolling stems")
-bend_inertia: 1.0            # as plastic_herb (docs/herb_physics.md, "Squeezed links")
+bend_inertia: 10.0           # as plastic_herb: the solver needs it to hold a squeezed link (docs/herb_physics.md, "Squeezed links")
 identical_strands: false     # natural variation (SPEC 3)
 seed: ${seed}                # the run's seed: a fresh batch per seed (SPEC 3), the same batch for the same seed
 bulk_packing: 0.06           # EST: a 100 g bag of rocket fills ~2 L; only for the fit-in-box check

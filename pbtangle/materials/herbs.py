@@ -180,7 +180,7 @@ class HerbMaterial:
     squash_damping: float | None = None  # N s/m, with it
     rolling_friction: float = 1e-5  # m: Bullet's rolling resistance (times the other surface's friction); 0: a round stem rolls for ever
     spin_inertia: float = 10.0  # a link's moment of inertia about its own axis, times its shape's (see :meth:`_weight_inertia`)
-    bend_inertia: float = 1.0  # and about the two axes across it (10 holds squeezed links; docs/herb_physics.md)
+    bend_inertia: float = 10.0  # and about the two axes across it
     identical_strands: bool = True  # plastic herbs: every strand is strand 0
     seed: int = 0  # natural variation of the strands
     bulk_packing: float = 0.03  # solid fraction of a loose pile, for the fit-in-box check

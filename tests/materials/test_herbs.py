@@ -111,9 +111,12 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
     needed has not been measured beyond these eight piles, all valid at either setting.
     The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
-    now form at 150); the pick runs inside the grip's settings all the same.
+    now form at 150), and with the links' own inertia across them (``material.bend_inertia=1``;
+    at the default the stems land otherwise and the tips reach the area); the pick runs
+    inside the grip's settings all the same.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50"]
+    overrides = ["scene=herb_area", "material=plastic_herb_bare", "material.pile_mass=2", "seed=0", "sim.solver_iterations=50",
+                 "material.bend_inertia=1"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 6, "test", cache=tmp_path)
@@ -128,11 +131,10 @@ def test_a_link_squeezed_between_the_plates_is_held_without_passing_into_a_plate
     pushed into a plate at 1.3 m/s against 0.2-1.5 N of contact force, 1.11 mm deep (bound
     0.6 mm): Bullet's solver, never warm-started on a multibody contact, does not converge
     on a link end hundreds of times lighter than a plate (docs/herb_physics.md, "Squeezed
-    links").  At ten times (the pile forms otherwise too) the pick is valid, 0.093 mm deep
-    at most, and lifts the strand.
+    links").  At the default ten times (the pile forms otherwise too) the pick is valid,
+    0.093 mm deep at most, and lifts the strand.
     """
-    overrides = ["scene=herb_area", "material=plastic_herb", "material.pile_mass=1.5", "seed=0", "strategy=gi", "gripper.aperture=30",
-                 "material.bend_inertia=10"]
+    overrides = ["scene=herb_area", "material=plastic_herb", "material.pile_mass=1.5", "seed=0", "strategy=gi", "gripper.aperture=30"]
     run = resolve(compose_config(overrides))
     material, strategy, camera = build(run.material), build(run.strategy), build(run.camera)
     record = one_trial(run, material, strategy, camera, None, 0, "test", cache=tmp_path)
@@ -319,21 +321,23 @@ def test_a_small_pile_settles_inside_its_box_without_blowing_up(material):
 
 @pytest.mark.longest
 @pytest.mark.parametrize("name", ["plastic_herb", "wild_rocket"])
-def test_a_short_fp_run_on_fresh_piles_never_blows_up_and_loses_no_strand(compose_config, tmp_path, name):
+def test_a_short_fp_run_on_a_fresh_pile_never_blows_up_and_loses_no_strand(compose_config, tmp_path, name):
     """The suite's short version of issue #3's 100-trial run: FP, the command's default, at the
-    herbs' own settings (2 cm/s descent, 300 grip iterations, 160 mm lift), two trials, each
+    herbs' own settings (2 cm/s descent, 300 grip iterations, 160 mm lift), one trial, its
     pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, or three of
-    wild rocket, so this checks the forming, the pick and the reading more than a tangle
-    (183 s for both plastic trials in an idle CI; wild rocket's took 89 and 107 s each beside
-    one other job).  A plate passing into a stem makes a pick invalid and is allowed here (its
-    depth is measured in every trial); a blow-up or a strand off the area is not.  Measured:
-    all four valid, each lifting a strand, at most 0.079 mm (plastic) and 0.205 mm (wild
-    rocket).  Wild rocket's trial 0 blew up (12.5 m/s, a strand off the area) until piles
-    released their wedged items (docs/herb_physics.md, "Wedged items").
+    wild rocket, so this checks the forming, the pick and the reading more than a tangle.
+    A trial took 139-157 s in an idle fresh-clone CI (2026-12-22); with two trials each the
+    two runs were 600 of the suite's 2,715 CPU-seconds.  A plate passing into a stem makes a
+    pick invalid and is allowed here (its depth is measured in every trial); a blow-up or a
+    strand off the area is not.  Measured at trials 0 and 1: all four valid, each lifting a
+    strand, at most 0.079 mm (plastic; 0.106 mm with the links' inertia across them ten times
+    their shape's, ``material.bend_inertia``) and 0.205 mm (wild rocket).  Wild rocket's trial 0
+    blew up (12.5 m/s, a strand off the area) until piles released their wedged items
+    (docs/herb_physics.md, "Wedged items").
     """
-    overrides = [f"material={name}", "scene=herb_area", "material.pile_mass=1.5", "trials=2", "seed=0"]
+    overrides = [f"material={name}", "scene=herb_area", "material.pile_mass=1.5", "trials=1", "seed=0"]
     rows = run_trials(compose_config([*overrides, f"pile_cache={tmp_path / 'piles'}"]), tmp_path / "run", progress=False)
-    assert list(rows.trial) == [0, 1]
+    assert list(rows.trial) == [0]
     for reason, penetration in zip(rows.invalid_reason.astype("string").fillna(""), rows.max_penetration_mm):
         assert "blow-up" not in reason and "left the" not in reason, reason
         assert np.isfinite(penetration)

@@ -221,8 +221,11 @@ def test_a_lobe_wedged_into_a_stem_as_the_pile_formed_is_freed_and_the_pile_keep
     are 0.5 mm thick), wedged there by friction.  Left so, the grip's finer steps shot a strand
     off at 3.5 m/s within 130 ms with the robot parked above, and every pick of E6's smoke on
     it blew up (docs/herb_physics.md, "Wedged items").  Freed, no part lies deeper in another
-    than half the thinnest feature, and the pile keeps still."""
-    run = resolve(compose_config(["material=wild_rocket", "scene=herb_area", "material.pile_mass=1.5"]))
+    than half the thinnest feature, and the pile keeps still.  The links' own inertia across
+    them (``material.bend_inertia=1``, as when the wedge was found) forms that pile; at the
+    default the strands land otherwise, without a wedge."""
+    overrides = ["material=wild_rocket", "scene=herb_area", "material.pile_mass=1.5", "material.bend_inertia=1"]
+    run = resolve(compose_config(overrides))
     material = build(run.material)
     with stage(run) as st:
         pile = reform(st.world, st.scene, material, run.sim, np.random.default_rng([0, 1, 0, 0]))
