@@ -7,8 +7,8 @@ experiment:
   name: smoke
   workers: 2  # parts at a time (E6 inherits it): the run then spreads over both cores
   herb_overrides:  # the herb parts' grip, cheaper still; staples keep theirs (at these, 3 of 6 staple picks overlapped a plate)
-    - sim.grip_solver_iterations=50  # herbs grip at 300 (conf/sim/herbs.yaml); a 1.5 g pick took 0.43 times as long at 100
-    - sim.grip_substeps=4            # with it, a 1.5 g GI pick took 9 s (beside one other job) against 26 s at 100 in 1/8 ms (alone)
+    - sim.grip_solver_iterations=50  # herbs grip at 300 iterations in 1/8 ms steps (conf/sim/herbs.yaml); with these two a 1.5 g
+    - sim.grip_substeps=4            # GI pick at w = 40 mm took 9 s beside one other job, against 26 s alone at 100 in 1/8 ms
   parts:
     - run: e1_protrusions
       overrides: ${experiment.herb_overrides}

@@ -327,13 +327,14 @@ def test_a_short_fp_run_on_a_fresh_pile_never_blows_up_and_loses_no_strand(compo
     pile poured, tipped out and settled afresh.  1.5 g is a single plastic strand, or three of
     wild rocket, so this checks the forming, the pick and the reading more than a tangle.
     A plate passing into a stem makes a pick invalid and is allowed here (its depth is
-    measured in every trial); a blow-up or a strand off the area is not.  Measured in a
-    fresh-clone CI (commit d2c5d4b): both valid, each lifting a strand, 0.106 mm (plastic) and
-    0.036 mm (wild rocket) deep at most, 124 and 126 s.  Two trials each, as the test ran until
-    then, were 600 of that machine's 2,715 CPU-seconds for the suite.  Before the links' inertia
-    across them was ten times their shape's (``material.bend_inertia``) trials 0 and 1 were all
-    valid too, at most 0.079 and 0.205 mm; wild rocket's trial 0 blew up (12.5 m/s, a strand
-    off the area) until piles released their wedged items (docs/herb_physics.md, "Wedged items").
+    measured in every trial); a blow-up or a strand off the area is not.  Measured at commit
+    d2c5d4b: both valid, each lifting a strand, 0.106 mm (plastic) and 0.036 mm (wild rocket)
+    deep at most; 111 and 121 s in a fresh-clone CI of 4225151 (the same code).  Two trials
+    each, as the test ran until then, were 600 of the 2,715 CPU-seconds of 3be99b2's CI.
+    Before the links' inertia across them was ten times their shape's
+    (``material.bend_inertia``) trials 0 and 1 were all valid too, at most 0.079 and 0.205 mm;
+    wild rocket's trial 0 blew up (12.5 m/s, a strand off the area) until piles released their
+    wedged items (docs/herb_physics.md, "Wedged items").
     """
     overrides = [f"material={name}", "scene=herb_area", "material.pile_mass=1.5", "trials=1", "seed=0"]
     rows = run_trials(compose_config([*overrides, f"pile_cache={tmp_path / 'piles'}"]), tmp_path / "run", progress=False)
