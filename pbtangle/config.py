@@ -16,6 +16,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from hydra.errors import InstantiationException
 from hydra.utils import instantiate
+from hydra_plugins.hydra_optuna_sweeper.config import TPESamplerConfig
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 MAX_APERTURE_MM = 71.12  # Actobotics 637092: 2.8 in (SPEC 2, HARDWARE.md)
@@ -292,10 +293,23 @@ def continued_seed(seed: int, storage: str | None, study_name: str) -> int:
 RESOLVERS = {"scaled": scaled_trials, "continued_seed": continued_seed}
 
 
+@dataclass
+class ParallelTPESamplerConfig(TPESamplerConfig):
+    """TPE for evaluations that run side by side (``hydra/sweeper/sampler=tpe_parallel``).
+
+    An evaluation still running counts as a bad one (Optuna's constant liar), so the next
+    draw, in the same batch or in another process on the same study, moves away from it.
+    Without it, two evaluations started 95 s apart drew within 4 % of each range.
+    """
+
+    constant_liar: bool = True
+
+
 def register() -> None:
     """Put the run schema in Hydra's ConfigStore; conf/config.yaml builds on it, so every
     YAML value is type-checked (and unknown keys refused) as Hydra composes."""
     ConfigStore.instance().store(name=SCHEMA_NAME, node=RunConfig)
+    ConfigStore.instance().store(group="hydra/sweeper/sampler", name="tpe_parallel", node=ParallelTPESamplerConfig)
     for name, resolver in RESOLVERS.items():
         if not OmegaConf.has_resolver(name):
             OmegaConf.register_new_resolver(name, resolver)

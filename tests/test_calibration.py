@@ -11,6 +11,7 @@ import numpy as np
 import optuna
 import pandas as pd
 import pytest
+from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from pbtangle.calibration import CALIBRATION_FILE, herbs_fit, rig_data, score, staples_fit, write_calibration_report, write_evaluation
@@ -133,6 +134,8 @@ def test_presets_search_real_fields_over_the_rig_conditions(compose_config, name
     assert cfg.hydra.sweeper._target_.endswith("OptunaSweeper") and cfg.hydra.sweeper.direction == "minimize"
     for key in cfg.hydra.sweeper.params:
         assert OmegaConf.select(cfg, key) is not None, key
+    sampler = instantiate(cfg.hydra.sweeper.sampler)
+    assert isinstance(sampler, optuna.samplers.TPESampler) and sampler._constant_liar  # parallel draws spread out
     for overrides in cfg.experiment.calibration.conditions.values():
         condition = compose_config([f"experiment={name}", *overrides])
         for override in overrides:

@@ -12,7 +12,7 @@ defaults:
   - override /material: plastic_herb
   - override /strategy: fp
   - override /hydra/sweeper: optuna
-  - override /hydra/sweeper/sampler: tpe
+  - override /hydra/sweeper/sampler: tpe_parallel   # evaluations run side by side (pbtangle/config.py)
 
 experiment:
   name: calibrate_herbs

@@ -18,7 +18,7 @@ defaults:
   - override /material: staples
   - override /strategy: fp
   - override /hydra/sweeper: optuna
-  - override /hydra/sweeper/sampler: tpe
+  - override /hydra/sweeper/sampler: tpe_parallel   # evaluations run side by side (pbtangle/config.py)
 
 experiment:
   name: calibrate_staples
