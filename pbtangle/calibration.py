@@ -11,6 +11,8 @@ The rig's data live in ``pbtangle/data/rig_calibration.yaml`` and nowhere else.
 
 The losses are sums of squared relative errors in units of the acceptance
 tolerance, so a loss near the number of terms means "about at the tolerance".
+Each evaluation also records its loss's bootstrap interval over its own trials:
+with a few picks per condition, two evaluations' losses can differ by chance alone.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from hydra.experimental.callback import Callback
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from omegaconf import DictConfig
+from scipy.stats import bootstrap
 
 from pbtangle.report import ReportError, cell, command_line, load_results, mean_sd, written
 
@@ -41,6 +44,9 @@ MISSING = 5.0
 # A rig ordering the simulation gets wrong (peak at the wrong PL, bare herbs picking
 # more) costs one tolerance, plus how far it is wrong.
 ORDER = 1.0
+# Resamples for the loss's bootstrap: its s.e. to about 3 %, for about 2 s of scoring (12 staple picks).
+BOOTSTRAP_RESAMPLES = 500
+BOOTSTRAP_CONFIDENCE = 0.9
 
 
 def rig_data(path: Path = RIG_DATA) -> dict:
@@ -145,6 +151,8 @@ def herbs_fit(trials: pd.DataFrame, target: dict) -> Fit:
 
 
 FITS = {"staples_e2": staples_fit, "plastic_herbs_e1": herbs_fit}
+# The columns that name one rig condition: the bootstrap resamples trials within each.
+CONDITIONS = {"staples_e2": ["protrusion_length_mm"], "plastic_herbs_e1": ["material", "aperture_mm"]}
 
 
 def score(trials: pd.DataFrame, target: str, data: dict | None = None) -> Fit:
@@ -154,19 +162,59 @@ def score(trials: pd.DataFrame, target: str, data: dict | None = None) -> Fit:
     return FITS[target](trials, (data or rig_data())[target])
 
 
-def write_evaluation(directory: Path, target: str, parameters: dict) -> Fit:
+def loss_bootstrap(
+    trials: pd.DataFrame, target: str, data: dict | None = None, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0
+) -> dict:
+    """The loss's sampling spread: each rig condition's trials resampled with replacement, the loss scored again.
+
+    Kept or not is part of what is resampled, since a pick's validity is as much
+    chance as its mass. Evaluations whose intervals overlap are not told apart by
+    their trials; more trials per condition narrow the interval.
+    """
+    data = data or rig_data()
+    strata = list(trials.groupby(CONDITIONS[target]).indices.values())
+    # A condition with one trial resamples to itself; scipy wants two or more, so it stays fixed.
+    varied = [positions for positions in strata if len(positions) > 1]
+    fixed = [positions for positions in strata if len(positions) == 1]
+
+    def loss(*samples: np.ndarray) -> float:
+        return score(trials.iloc[np.concatenate([*samples, *fixed])].reset_index(drop=True), target, data).loss
+
+    if not varied:
+        single = loss()
+        return {"resamples": 0, "confidence": BOOTSTRAP_CONFIDENCE, "se": 0.0, "low": single, "high": single}
+    result = bootstrap(
+        varied, loss, n_resamples=resamples, vectorized=False, confidence_level=BOOTSTRAP_CONFIDENCE,
+        method="percentile", rng=np.random.default_rng(seed),
+    )
+    interval = result.confidence_interval
+    return {
+        "resamples": resamples,
+        "confidence": BOOTSTRAP_CONFIDENCE,
+        "se": float(result.standard_error),
+        "low": float(interval.low),
+        "high": float(interval.high),
+    }
+
+
+def write_evaluation(directory: Path, target: str, parameters: dict, resamples: int = BOOTSTRAP_RESAMPLES) -> Fit:
     """Score the trials under ``directory`` and write calibration.json there (the sweep report reads it)."""
-    fit = score(load_results(directory).trials, target)
-    record = {"parameters": parameters} | asdict(fit)
+    trials = load_results(directory).trials
+    fit = score(trials, target)
+    spread = loss_bootstrap(trials, target, resamples=resamples)
+    record = {"parameters": parameters} | asdict(fit) | {"loss_bootstrap": spread}
     (directory / CALIBRATION_FILE).write_text(json.dumps(record, indent=2, default=float))
     return fit
 
 
 # --- the sweep's report ---------------------------------------------------------------
 
+# The loss's bootstrap standard error and interval, as columns of the evaluations table.
+LOSS_SPREAD = ("loss_se", "loss_low", "loss_high")
+
 
 def load_evaluations(sweeps: list[Path]) -> pd.DataFrame:
-    """One row per evaluation under the ``sweeps`` (in order): job, parameters, loss, passed, and its calibration.json.
+    """One row per evaluation under the ``sweeps`` (in order): job, parameters, loss and its spread, passed, its calibration.json.
 
     A search continued over several runs (one Optuna database, a sweep dir per run)
     has a job 0 in each dir, so with more than one dir a job is named ``dir/number``.
@@ -179,16 +227,22 @@ def load_evaluations(sweeps: list[Path]) -> pd.DataFrame:
         for file in files:
             record = json.loads(file.read_text())
             job = file.parent.name if len(sweeps) == 1 else f"{sweep.name}/{file.parent.name}"
-            rows.append({"job": job, **record["parameters"], "loss": record["loss"], "passed": record["passed"], "_record": record})
+            spread = record.get("loss_bootstrap", {})  # absent from evaluations scored before it existed
+            interval = {column: spread.get(key, math.nan) for column, key in zip(LOSS_SPREAD, ("se", "low", "high"))}
+            rows.append(
+                {"job": job, **record["parameters"], "loss": record["loss"], **interval, "passed": record["passed"], "_record": record}
+            )
     return pd.DataFrame(rows)
 
 
 def plot_objective(evaluations: pd.DataFrame, path: Path) -> None:
-    """Loss per evaluation, with the best so far."""
+    """Loss per evaluation with its bootstrap interval where recorded, and the best so far."""
     figure = Figure(figsize=(6.0, 3.5), layout="constrained")
     axes = figure.add_subplot()
     x = np.arange(len(evaluations))
-    axes.plot(x, evaluations["loss"], "o", label="evaluation")
+    below = (evaluations["loss"] - evaluations["loss_low"]).clip(lower=0.0).fillna(0.0)
+    above = (evaluations["loss_high"] - evaluations["loss"]).clip(lower=0.0).fillna(0.0)
+    axes.errorbar(x, evaluations["loss"], [below, above], fmt="o", capsize=3, label="evaluation (bootstrap interval)")
     axes.plot(x, evaluations["loss"].cummin(), "-", label="best so far")
     axes.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes.set_xlabel("evaluation")
@@ -216,6 +270,13 @@ def plot_parameters(evaluations: pd.DataFrame, parameters: list[str], path: Path
 def percent(error: float) -> str:
     """'+12%', or a dash where the simulation gave no figure."""
     return f"{error:+.0%}" if math.isfinite(error) else "-"
+
+
+def spread_text(evaluation: pd.Series) -> str:
+    """' (90% interval 40–95)' to follow a loss, or nothing where no interval was recorded."""
+    if not math.isfinite(evaluation["loss_low"]):
+        return ""
+    return f" ({BOOTSTRAP_CONFIDENCE:.0%} interval {evaluation['loss_low']:.3g}–{evaluation['loss_high']:.3g})"
 
 
 def fit_table(fit: dict) -> pd.DataFrame:
@@ -267,7 +328,7 @@ def write_calibration_report(sweeps: Path | str | list, out: Path | str | None =
     evaluations = load_evaluations(sweeps)
     out = Path(out) if out is not None else sweeps[0] / REPORT_DIR
     out.mkdir(parents=True, exist_ok=True)
-    parameters = [c for c in evaluations.columns if c not in ("job", "loss", "passed", "_record")]
+    parameters = [c for c in evaluations.columns if c not in ("job", "loss", *LOSS_SPREAD, "passed", "_record")]
     best = evaluations.loc[evaluations["loss"].idxmin()]
     record = best["_record"]
     evaluations.drop(columns="_record").to_csv(out / "evaluations.csv", index=False)
@@ -280,7 +341,7 @@ def write_calibration_report(sweeps: Path | str | list, out: Path | str | None =
         "",
         f"Source: {', '.join(f'`{sweep}`' for sweep in sweeps)}; {len(evaluations)} evaluation(s); rig data: `{RIG_DATA.name}` ({rig_data()['source']}).",
         "",
-        f"Best: evaluation `{best['job']}`, loss {best['loss']:.3g}, "
+        f"Best: evaluation `{best['job']}`, loss {best['loss']:.3g}{spread_text(best)}, "
         f"{'within every tolerance' if best['passed'] else 'outside the tolerances'}; {summary}.",
         "",
         "## Best parameters",
@@ -298,6 +359,11 @@ def write_calibration_report(sweeps: Path | str | list, out: Path | str | None =
         "## Objective",
         "",
         "![loss per evaluation](objective.png)",
+        "",
+        f"Intervals (`loss_low`, `loss_high`) are {BOOTSTRAP_CONFIDENCE:.0%} bootstrap intervals over each evaluation's own trials, "
+        "resampled within each rig condition; `loss_se` is the bootstrap standard error. Evaluations whose intervals overlap "
+        "are not told apart by their trials. A loss is a squared error, so resampling adds to it on average: near a good "
+        "fit the interval lies above the loss itself. Evaluations scored before the bootstrap existed have none.",
         "",
         "## Parameter traces",
         "",

@@ -14,7 +14,16 @@ import pytest
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from pbtangle.calibration import CALIBRATION_FILE, herbs_fit, rig_data, score, staples_fit, write_calibration_report, write_evaluation
+from pbtangle.calibration import (
+    CALIBRATION_FILE,
+    herbs_fit,
+    loss_bootstrap,
+    rig_data,
+    score,
+    staples_fit,
+    write_calibration_report,
+    write_evaluation,
+)
 
 RIG = rig_data()
 STAPLES = RIG["staples_e2"]
@@ -78,6 +87,32 @@ def test_conditions_without_picks_give_a_finite_loss_that_fails():
     assert fit.rows[0]["n"] == 0
 
 
+def test_the_loss_interval_narrows_with_more_picks_and_repeats_exactly():
+    many = staple_trials(0.8)
+    few = many.groupby("protrusion_length_mm").head(3).reset_index(drop=True)
+    wide, narrow = loss_bootstrap(few, "staples_e2", resamples=200), loss_bootstrap(many, "staples_e2", resamples=200)
+    assert loss_bootstrap(few, "staples_e2", resamples=200) == wide
+    assert wide["se"] > 2 * narrow["se"] > 0
+    assert wide["low"] < score(few, "staples_e2").loss < wide["high"]
+
+
+def test_the_loss_interval_resamples_within_each_condition_only():
+    """Identical picks within each PL: every resample is the same pile of figures, so no spread.
+
+    Pooled across conditions, resampling would mix PLs and spread the loss.
+    """
+    same = trials([({"protrusion_length_mm": float(l)}, np.full(3, m)) for l, (m, _) in STAPLES["picked_mass_g"].items()])
+    spread = loss_bootstrap(same, "staples_e2", resamples=50)
+    assert spread["se"] == pytest.approx(0.0, abs=1e-9)
+    assert spread["low"] == pytest.approx(score(same, "staples_e2").loss) == pytest.approx(spread["high"])
+
+
+def test_one_trial_per_condition_gives_no_spread_rather_than_an_error():
+    one = staple_trials().groupby("protrusion_length_mm").head(1).reset_index(drop=True)
+    spread = loss_bootstrap(one, "staples_e2")
+    assert spread["se"] == 0.0 and spread["low"] == spread["high"] == score(one, "staples_e2").loss
+
+
 def herb_trials(ratio: float, with_higher: bool = True) -> pd.DataFrame:
     rows = []
     for w in (20.0, 40.0, 60.0):
@@ -115,13 +150,15 @@ def test_the_sweep_report_shows_the_objective_traces_and_best_fit(tmp_path):
     for number, (scale, friction) in enumerate([(1.5, 0.4), (1.05, 0.5), (0.7, 0.6)]):
         job = tmp_path / str(number)
         write_job(job, staple_trials(scale))
-        write_evaluation(job, "staples_e2", {"material.friction": friction})
+        write_evaluation(job, "staples_e2", {"material.friction": friction}, resamples=50)
     record = json.loads((tmp_path / "1" / CALIBRATION_FILE).read_text())
     assert record["parameters"] == {"material.friction": 0.5} and record["passed"]
     report = write_calibration_report(tmp_path)
     text = report.read_text()
     assert "Best: evaluation `1`" in text and "material.friction: 0.5" in text
     assert "3.184 ± 1.729" in text  # the rig column
+    assert 0 < record["loss_bootstrap"]["low"] < record["loss_bootstrap"]["high"]
+    assert f"interval {record['loss_bootstrap']['low']:.3g}" in text
     for name in ("objective.png", "parameters.png", "fit.png", "evaluations.csv"):
         assert (report.parent / name).stat().st_size > 0
 
@@ -151,10 +188,13 @@ def test_a_search_continued_in_a_second_sweep_dir_reports_as_one(tmp_path):
         for number, scale in enumerate(scales):
             job = tmp_path / sweep / str(number)
             write_job(job, staple_trials(scale))
-            write_evaluation(job, "staples_e2", {"material.friction": scale / 2})
+            write_evaluation(job, "staples_e2", {"material.friction": scale / 2}, resamples=50)
+    older = tmp_path / "first" / "0" / CALIBRATION_FILE  # scored before evaluations recorded their interval
+    older.write_text(json.dumps({k: v for k, v in json.loads(older.read_text()).items() if k != "loss_bootstrap"}))
     report = write_calibration_report([tmp_path / "first", tmp_path / "second"], tmp_path / "report")
     evaluations = pd.read_csv(report.parent / "evaluations.csv")
     assert evaluations["job"].tolist() == ["first/0", "first/1", "second/0"]
+    assert evaluations["loss_se"].isna().tolist() == [True, False, False]
     assert "Best: evaluation `second/0`" in report.read_text()
 
 
