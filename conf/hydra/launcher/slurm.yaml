@@ -14,9 +14,9 @@ nodes: 1
 # ~315 MB; 2 GB is meant as ample headroom. Raise it if Slurm reports OOM.
 mem_gb: 2
 # Minutes per job: the pile's pour plus all `trials` picks. A 60 g staple trial takes
-# 1-5 min on one core (median 2.3), and a 30 g herb trial 75-95 min (its pile 8-16 min, its pick
-# 60-80 min; README "Cost today"), so 60 fits a dozen staple trials; for herbs give each
-# trial 100 min, e.g. trials=5 -> hydra.launcher.timeout_min=500.
+# 1-5 min on one core (median 2.3), and a 30 g plastic-herb trial 2.3-2.4 h (its pile 11-13 min,
+# its pick 95-124 min; README "Cost today"), so 60 fits a dozen staple trials; for herbs give
+# each trial 150 min, e.g. trials=5 -> hydra.launcher.timeout_min=750.
 timeout_min: 60
 # Jobs of the array running at once.
 array_parallelism: 64
