@@ -44,7 +44,7 @@ MISSING = 5.0
 # A rig ordering the simulation gets wrong (peak at the wrong PL, bare herbs picking
 # more) costs one tolerance, plus how far it is wrong.
 ORDER = 1.0
-# Resamples for the loss's bootstrap: its s.e. to about 3 %, for about 2 s of scoring (12 staple picks).
+# Resamples for the loss's bootstrap: its s.e. to about 3 %, for 3.5 s of scoring (12 staple picks, one idle core).
 BOOTSTRAP_RESAMPLES = 500
 BOOTSTRAP_CONFIDENCE = 0.9
 
