@@ -162,16 +162,15 @@ def score(trials: pd.DataFrame, target: str, data: dict | None = None) -> Fit:
     return FITS[target](trials, (data or rig_data())[target])
 
 
-def loss_bootstrap(
-    trials: pd.DataFrame, target: str, data: dict | None = None, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0
-) -> dict:
+def loss_bootstrap(trials: pd.DataFrame, target: str, resamples: int = BOOTSTRAP_RESAMPLES) -> dict:
     """The loss's sampling spread: each rig condition's trials resampled with replacement, the loss scored again.
 
     Kept or not is part of what is resampled, since a pick's validity is as much
     chance as its mass. Evaluations whose intervals overlap are not told apart by
-    their trials; more trials per condition narrow the interval.
+    their trials; more trials per condition narrow the interval. Seeded, so the same
+    trials always give the same interval.
     """
-    data = data or rig_data()
+    data = rig_data()
     strata = list(trials.groupby(CONDITIONS[target]).indices.values())
     # A condition with one trial resamples to itself; scipy wants two or more, so it stays fixed.
     varied = [positions for positions in strata if len(positions) > 1]
@@ -180,21 +179,15 @@ def loss_bootstrap(
     def loss(*samples: np.ndarray) -> float:
         return score(trials.iloc[np.concatenate([*samples, *fixed])].reset_index(drop=True), target, data).loss
 
-    if not varied:
-        single = loss()
-        return {"resamples": 0, "confidence": BOOTSTRAP_CONFIDENCE, "se": 0.0, "low": single, "high": single}
-    result = bootstrap(
-        varied, loss, n_resamples=resamples, vectorized=False, confidence_level=BOOTSTRAP_CONFIDENCE,
-        method="percentile", rng=np.random.default_rng(seed),
-    )
-    interval = result.confidence_interval
-    return {
-        "resamples": resamples,
-        "confidence": BOOTSTRAP_CONFIDENCE,
-        "se": float(result.standard_error),
-        "low": float(interval.low),
-        "high": float(interval.high),
-    }
+    if varied:
+        result = bootstrap(
+            varied, loss, n_resamples=resamples, vectorized=False, confidence_level=BOOTSTRAP_CONFIDENCE,
+            method="percentile", rng=np.random.default_rng(0),
+        )
+        se, low, high = result.standard_error, result.confidence_interval.low, result.confidence_interval.high
+    else:
+        resamples, se, low, high = 0, 0.0, loss(), loss()
+    return {"resamples": resamples, "confidence": BOOTSTRAP_CONFIDENCE, "se": float(se), "low": float(low), "high": float(high)}
 
 
 def write_evaluation(directory: Path, target: str, parameters: dict, resamples: int = BOOTSTRAP_RESAMPLES) -> Fit:
