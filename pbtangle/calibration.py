@@ -315,6 +315,132 @@ def plot_fit(fit: dict, path: Path) -> None:
     figure.savefig(path, dpi=110)
 
 
+def condition_means(record: dict) -> list[dict]:
+    """One evaluation's kept-pick mean and count per rig condition, with the rig's mean where SPEC 6 gives one."""
+    if record["target"] == "staples_e2":
+        return [
+            {"condition": f"l = {row['protrusion_length_mm']:g} mm", "mean_g": row["mean_g"], "n": row["n"], "rig_mean_g": row["rig_mean_g"]}
+            for row in record["rows"]
+        ]
+    return [
+        {"condition": f"{label}, w = {row['aperture_mm']:g} mm", "mean_g": row[f"mean_{key}_g"], "n": row[f"n_{key}"], "rig_mean_g": math.nan}
+        for row in record["rows"]
+        for label, key in (("with protrusions", "with"), ("bare", "without"))
+    ]
+
+
+@dataclass
+class PooledConditions:
+    """What all evaluations together say about each condition's mean and each parameter's effect."""
+
+    conditions: pd.DataFrame  # per condition: the pooled mean at the search's centre and at the best evaluation, s.e.s, the rig's
+    effects: pd.DataFrame  # per parameter: the span searched and the change of every condition's mean across it, with its s.e.
+    residual_sd_g: float  # one pick's scatter about the surrogate
+    evaluations: int
+    picks: int
+
+
+def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: int) -> PooledConditions | None:
+    """A first-order surrogate fitted to every evaluation's condition means, or None where they cannot determine it.
+
+    Each condition's mean is its own intercept plus one linear term per parameter, the
+    same for every condition, fitted by least squares weighted by the kept picks. One
+    evaluation knows a mean from a few picks; the surrogate pools the whole search's,
+    so it tells whether the rig's pattern across conditions lies within the searched
+    region at all. It has no terms for interactions or curvature, so it cannot show a
+    pattern that needs them.
+    """
+    rows = [
+        {"evaluation": index, **mean, **{name: evaluations.at[index, name] for name in parameters}}
+        for index, record in evaluations["_record"].items()
+        for mean in condition_means(record)
+        if mean["n"] > 0 and math.isfinite(mean["mean_g"])
+    ]
+    data = pd.DataFrame(rows)
+    if data.empty:
+        return None
+    spans = {name: float(np.ptp(evaluations[name])) for name in parameters}
+    varied = [name for name in parameters if spans[name] > 0]
+    names = list(dict.fromkeys(data["condition"]))
+    centre = evaluations[varied].mean()
+    z = (data[varied] - centre) / pd.Series(spans)[varied]
+    design = np.column_stack([(data["condition"] == name).to_numpy(float) for name in names] + [z.to_numpy(float)])
+    weights = data["n"].to_numpy(float)
+    root = np.sqrt(weights)[:, None]
+    dof = len(data) - design.shape[1]
+    if dof < 2 or np.linalg.matrix_rank(design * root) < design.shape[1]:
+        return None
+    coefficients, *_ = np.linalg.lstsq(design * root, data["mean_g"].to_numpy(float) * root[:, 0], rcond=None)
+    residuals = data["mean_g"].to_numpy(float) - design @ coefficients
+    variance = float(weights @ residuals**2 / dof)  # of one pick: a mean of n picks scatters by variance / n
+    covariance = variance * np.linalg.inv(design.T @ (design * weights[:, None]))
+    z_best = ((evaluations.loc[best, varied] - centre) / pd.Series(spans)[varied]).to_numpy(float)
+    table = []
+    for i, name in enumerate(names):
+        at_centre, at_best = np.zeros(len(coefficients)), np.zeros(len(coefficients))
+        at_centre[i] = at_best[i] = 1.0
+        at_best[len(names):] = z_best
+        table.append(
+            {
+                "condition": name,
+                "picks": int(data.loc[data["condition"] == name, "n"].sum()),
+                "centre_g": float(at_centre @ coefficients),
+                "centre_se_g": float(np.sqrt(at_centre @ covariance @ at_centre)),
+                "best_g": float(at_best @ coefficients),
+                "best_se_g": float(np.sqrt(at_best @ covariance @ at_best)),
+                "rig_mean_g": float(data.loc[data["condition"] == name, "rig_mean_g"].iloc[0]),
+            }
+        )
+    errors = np.sqrt(np.diag(covariance))[len(names):]
+    effects = pd.DataFrame(
+        {
+            "parameter": varied,
+            "low": [float(evaluations[name].min()) for name in varied],
+            "high": [float(evaluations[name].max()) for name in varied],
+            "effect_g": coefficients[len(names):],
+            "effect_se_g": errors,
+        }
+    )
+    return PooledConditions(pd.DataFrame(table), effects, math.sqrt(variance), int(evaluations.shape[0]), int(weights.sum()))
+
+
+def pooled_lines(pooled: PooledConditions | None) -> list[str]:
+    """The report's section on the surrogate (or why there is none)."""
+    lines = ["## All evaluations pooled", ""]
+    if pooled is None:
+        return lines + ["Too few evaluations for the pooled surrogate: it needs more condition means than conditions plus parameters.", ""]
+    conditions = pooled.conditions
+    shown = pd.DataFrame(
+        {
+            "condition": conditions["condition"],
+            "kept picks": conditions["picks"],
+            "pooled, search centre (g)": [f"{m:.3f} ± {s:.3f}" for m, s in zip(conditions["centre_g"], conditions["centre_se_g"])],
+            "pooled, best evaluation (g)": [f"{m:.3f} ± {s:.3f}" for m, s in zip(conditions["best_g"], conditions["best_se_g"])],
+            "rig (g)": conditions["rig_mean_g"].map(lambda v: f"{v:.3f}" if math.isfinite(v) else "-"),
+        }
+    )
+    effects = pd.DataFrame(
+        {
+            "parameter": pooled.effects["parameter"],
+            "searched": [f"{low:.4g}–{high:.4g}" for low, high in zip(pooled.effects["low"], pooled.effects["high"])],
+            "change of each mean across it (g)": [f"{e:+.3f} ± {s:.3f}" for e, s in zip(pooled.effects["effect_g"], pooled.effects["effect_se_g"])],
+        }
+    )
+    return lines + [
+        f"A first-order surrogate over all {pooled.evaluations} evaluations ({pooled.picks} kept picks): each condition's mean is "
+        "its own intercept plus one linear term per parameter, the same for every condition, fitted to the evaluations' "
+        "condition means weighted by their kept picks (one pick scatters by "
+        f"{pooled.residual_sd_g:.2f} g about it). Means ± standard errors, at the mean of the searched parameters and at the "
+        "best evaluation's. Where the rig's pattern across conditions lies outside these, the searched region does not hold it "
+        "to first order; the surrogate has no terms for interactions or curvature.",
+        "",
+        shown.to_markdown(index=False),
+        "",
+        effects.to_markdown(index=False),
+        "",
+    ]
+
+
 def write_calibration_report(sweeps: Path | str | list, out: Path | str | None = None) -> Path:
     """Write the report of the calibration sweep(s) into ``out`` (default: the first sweep's calibration_report)."""
     sweeps = [Path(p) for p in (sweeps if isinstance(sweeps, list) else [sweeps])]
@@ -349,6 +475,7 @@ def write_calibration_report(sweeps: Path | str | list, out: Path | str | None =
         "",
         "![best fit](fit.png)",
         "",
+        *pooled_lines(pooled_conditions(evaluations, parameters, best.name)),
         "## Objective",
         "",
         "![loss per evaluation](objective.png)",

@@ -6,6 +6,7 @@ import json
 import math
 import subprocess
 import sys
+from dataclasses import asdict
 
 import numpy as np
 import optuna
@@ -16,8 +17,11 @@ from omegaconf import OmegaConf
 
 from pbtangle.calibration import (
     CALIBRATION_FILE,
+    condition_means,
     herbs_fit,
+    load_evaluations,
     loss_bootstrap,
+    pooled_conditions,
     rig_data,
     score,
     staples_fit,
@@ -128,6 +132,13 @@ def test_herbs_pass_with_higher_means_and_the_rig_variance_ratio():
     assert fit.summary["variance_ratio"] == pytest.approx(1.76)
 
 
+def test_herb_conditions_pool_as_material_and_aperture_without_a_rig_mean():
+    means = condition_means(asdict(herbs_fit(herb_trials(1.76), HERBS)))
+    assert [m["condition"] for m in means[:2]] == ["with protrusions, w = 20 mm", "bare, w = 20 mm"]
+    assert [m["mean_g"] for m in means[:2]] == pytest.approx([3.5, 3.0]) and means[0]["n"] == 12
+    assert len(means) == 6 and all(math.isnan(m["rig_mean_g"]) for m in means)
+
+
 def test_herbs_fail_when_bare_strands_pick_more_or_the_spread_is_off():
     assert not herbs_fit(herb_trials(1.76, with_higher=False), HERBS).passed
     off = herbs_fit(herb_trials(1.0), HERBS)
@@ -181,6 +192,50 @@ def test_presets_search_real_fields_over_the_rig_conditions(compose_config, name
                 assert condition.material.name == value
             else:
                 assert float(OmegaConf.select(condition, key)) == float(value)
+
+
+def write_staple_record(job, parameters: dict, means: dict, picks: int) -> None:
+    """A calibration.json as staples_fit writes it, with the given mean per PL over ``picks`` kept picks."""
+    rows = [
+        {"protrusion_length_mm": float(l), "n": picks, "n_trials": picks, "mean_g": means[l], "sd_g": 1.0,
+         "rig_mean_g": m, "rig_sd_g": s, "mean_error": 0.0, "sd_error": 0.0}
+        for l, (m, s) in STAPLES["picked_mass_g"].items()
+    ]
+    job.mkdir(parents=True)
+    record = {"parameters": parameters, "target": "staples_e2", "loss": 1.0, "passed": False, "rows": rows, "summary": {}}
+    (job / CALIBRATION_FILE).write_text(json.dumps(record))
+
+
+def test_pooling_the_evaluations_recovers_each_condition_and_each_parameter_effect(tmp_path):
+    """Means made as intercept + 2 g per unit friction + 0 per unit restitution, 3 picks of s.d. 1 g each."""
+    rng = np.random.default_rng(1)
+    intercepts = {6: 1.0, 8: 1.5, 10: 1.2, 12: 1.4}
+    for number in range(30):
+        friction, restitution = rng.uniform(0.4, 0.6), rng.uniform(0.0, 0.3)
+        means = {l: a + 2.0 * (friction - 0.5) + rng.normal(0.0, 1.0 / np.sqrt(3)) for l, a in intercepts.items()}
+        write_staple_record(tmp_path / str(number), {"material.friction": friction, "material.restitution": restitution}, means, 3)
+    evaluations = load_evaluations([tmp_path])
+    parameters = ["material.friction", "material.restitution"]
+    pooled = pooled_conditions(evaluations, parameters, best=0)
+    assert pooled.picks == 30 * 4 * 3 and abs(pooled.residual_sd_g - 1.0) < 0.2
+    effects = pooled.effects.set_index("parameter")
+    span = np.ptp(evaluations["material.friction"])
+    for name, truth in (("material.friction", 2.0 * span), ("material.restitution", 0.0)):
+        assert abs(effects.at[name, "effect_g"] - truth) < 3 * effects.at[name, "effect_se_g"], name
+    assert 0.1 < effects.at["material.friction", "effect_se_g"] < 0.6
+    centre = evaluations["material.friction"].mean()
+    for (_, row), truth in zip(pooled.conditions.iterrows(), intercepts.values()):
+        assert abs(row["centre_g"] - (truth + 2.0 * (centre - 0.5))) < 3 * row["centre_se_g"], row["condition"]
+        assert row["picks"] == 90 and row["rig_mean_g"] == STAPLES["picked_mass_g"][int(row["condition"].split()[2])][0]
+    # the best evaluation's prediction moves from the centre by each effect times its own offset in spans
+    best = pooled.conditions["best_g"] - pooled.conditions["centre_g"]
+    offsets = (evaluations.loc[0, parameters] - evaluations[parameters].mean()) / np.ptp(evaluations[parameters], axis=0)
+    assert np.allclose(best, (effects.loc[parameters, "effect_g"] * offsets).sum())
+    # too few evaluations to fit 4 conditions and 2 parameters: no surrogate, and the report says so
+    assert pooled_conditions(evaluations.iloc[:1], parameters, best=0) is None
+    few = tmp_path / "few"
+    write_staple_record(few / "0", {"material.friction": 0.5, "material.restitution": 0.1}, intercepts, 3)
+    assert "Too few evaluations for the pooled surrogate" in write_calibration_report(few).read_text()
 
 
 def test_a_search_continued_in_a_second_sweep_dir_reports_as_one(tmp_path):
