@@ -351,7 +351,7 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
     pattern that needs them.
     """
     rows = [
-        {"evaluation": index, **mean, **{name: evaluations.at[index, name] for name in parameters}}
+        {**mean, **{name: evaluations.at[index, name] for name in parameters}}
         for index, record in evaluations["_record"].items()
         for mean in condition_means(record)
         if mean["n"] > 0 and math.isfinite(mean["mean_g"])
@@ -359,11 +359,11 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
     data = pd.DataFrame(rows)
     if data.empty:
         return None
-    spans = {name: float(np.ptp(evaluations[name])) for name in parameters}
-    varied = [name for name in parameters if spans[name] > 0]
+    low, high = evaluations[parameters].min(), evaluations[parameters].max()
+    varied = [name for name in parameters if high[name] > low[name]]
+    spans, centre = (high - low)[varied], evaluations[varied].mean()
     names = list(dict.fromkeys(data["condition"]))
-    centre = evaluations[varied].mean()
-    z = (data[varied] - centre) / pd.Series(spans)[varied]
+    z = (data[varied] - centre) / spans
     design = np.column_stack([(data["condition"] == name).to_numpy(float) for name in names] + [z.to_numpy(float)])
     weights = data["n"].to_numpy(float)
     root = np.sqrt(weights)[:, None]
@@ -374,7 +374,7 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
     residuals = data["mean_g"].to_numpy(float) - design @ coefficients
     variance = float(weights @ residuals**2 / dof)  # of one pick: a mean of n picks scatters by variance / n
     covariance = variance * np.linalg.inv(design.T @ (design * weights[:, None]))
-    z_best = ((evaluations.loc[best, varied] - centre) / pd.Series(spans)[varied]).to_numpy(float)
+    z_best = ((evaluations.loc[best, varied] - centre) / spans).to_numpy(float)
     table = []
     for i, name in enumerate(names):
         at_centre, at_best = np.zeros(len(coefficients)), np.zeros(len(coefficients))
@@ -391,14 +391,13 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
                 "rig_mean_g": float(data.loc[data["condition"] == name, "rig_mean_g"].iloc[0]),
             }
         )
-    errors = np.sqrt(np.diag(covariance))[len(names):]
     effects = pd.DataFrame(
         {
             "parameter": varied,
-            "low": [float(evaluations[name].min()) for name in varied],
-            "high": [float(evaluations[name].max()) for name in varied],
+            "low": low[varied].to_numpy(float),
+            "high": high[varied].to_numpy(float),
             "effect_g": coefficients[len(names):],
-            "effect_se_g": errors,
+            "effect_se_g": np.sqrt(np.diag(covariance))[len(names):],
         }
     )
     return PooledConditions(pd.DataFrame(table), effects, math.sqrt(variance), int(evaluations.shape[0]), int(weights.sum()))
