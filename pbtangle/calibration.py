@@ -366,31 +366,30 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
     z = (data[varied] - centre) / spans
     design = np.column_stack([(data["condition"] == name).to_numpy(float) for name in names] + [z.to_numpy(float)])
     weights = data["n"].to_numpy(float)
-    root = np.sqrt(weights)[:, None]
+    weighted = design * np.sqrt(weights)[:, None]
     dof = len(data) - design.shape[1]
-    if dof < 2 or np.linalg.matrix_rank(design * root) < design.shape[1]:
+    if dof < 2 or np.linalg.matrix_rank(weighted) < design.shape[1]:
         return None
-    coefficients, *_ = np.linalg.lstsq(design * root, data["mean_g"].to_numpy(float) * root[:, 0], rcond=None)
+    coefficients, *_ = np.linalg.lstsq(weighted, data["mean_g"].to_numpy(float) * np.sqrt(weights), rcond=None)
     residuals = data["mean_g"].to_numpy(float) - design @ coefficients
     variance = float(weights @ residuals**2 / dof)  # of one pick: a mean of n picks scatters by variance / n
-    covariance = variance * np.linalg.inv(design.T @ (design * weights[:, None]))
-    z_best = ((evaluations.loc[best, varied] - centre) / spans).to_numpy(float)
-    table = []
-    for i, name in enumerate(names):
-        at_centre, at_best = np.zeros(len(coefficients)), np.zeros(len(coefficients))
-        at_centre[i] = at_best[i] = 1.0
-        at_best[len(names):] = z_best
-        table.append(
-            {
-                "condition": name,
-                "picks": int(data.loc[data["condition"] == name, "n"].sum()),
-                "centre_g": float(at_centre @ coefficients),
-                "centre_se_g": float(np.sqrt(at_centre @ covariance @ at_centre)),
-                "best_g": float(at_best @ coefficients),
-                "best_se_g": float(np.sqrt(at_best @ covariance @ at_best)),
-                "rig_mean_g": float(data.loc[data["condition"] == name, "rig_mean_g"].iloc[0]),
-            }
-        )
+    covariance = variance * np.linalg.inv(weighted.T @ weighted)
+    # rows that read each condition's mean off the coefficients: at the centre, and at the best evaluation's parameters
+    at_centre = np.hstack([np.eye(len(names)), np.zeros((len(names), len(varied)))])
+    at_best = at_centre.copy()
+    at_best[:, len(names):] = ((evaluations.loc[best, varied] - centre) / spans).to_numpy(float)
+    by_condition = data.groupby("condition", sort=False)
+    table = pd.DataFrame(
+        {
+            "condition": names,
+            "picks": by_condition["n"].sum().loc[names].to_numpy(int),
+            "centre_g": at_centre @ coefficients,
+            "centre_se_g": np.sqrt(np.diag(at_centre @ covariance @ at_centre.T)),
+            "best_g": at_best @ coefficients,
+            "best_se_g": np.sqrt(np.diag(at_best @ covariance @ at_best.T)),
+            "rig_mean_g": by_condition["rig_mean_g"].first().loc[names].to_numpy(float),
+        }
+    )
     effects = pd.DataFrame(
         {
             "parameter": varied,
@@ -400,7 +399,7 @@ def pooled_conditions(evaluations: pd.DataFrame, parameters: list[str], best: in
             "effect_se_g": np.sqrt(np.diag(covariance))[len(names):],
         }
     )
-    return PooledConditions(pd.DataFrame(table), effects, math.sqrt(variance), int(evaluations.shape[0]), int(weights.sum()))
+    return PooledConditions(table, effects, math.sqrt(variance), int(evaluations.shape[0]), int(weights.sum()))
 
 
 def pooled_lines(pooled: PooledConditions | None) -> list[str]:
