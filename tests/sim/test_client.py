@@ -12,8 +12,7 @@ from pbtangle.sim.client import GRAVITY, physics_client
 
 def test_a_client_steps_with_the_jobs_settings():
     """Bullet reads back the step, iterations and gravity (not ERP); a free ball shows the step."""
-    settings = dataclasses.replace(SimConfig(), time_step=1 / 500, solver_iterations=37,
-                                   contact_erp=0.3)
+    settings = dataclasses.replace(SimConfig(), time_step=1 / 500, solver_iterations=37)
     with physics_client(settings) as client:
         applied = client.getPhysicsEngineParameters()
         ball = client.createMultiBody(0.01, client.createCollisionShape(client.GEOM_SPHERE,
