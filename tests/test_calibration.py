@@ -192,6 +192,13 @@ def test_presets_search_real_fields_over_the_rig_conditions(compose_config, name
                 assert float(OmegaConf.select(condition, key)) == float(value)
 
 
+def test_the_staple_search_shakes_each_pile_for_the_rig_s_full_10_s(compose_config):
+    """The duration is the rig's, not searched: compressed, no parameter set put the peak at 10 mm."""
+    cfg = compose_config(["experiment=calibrate_staples"], with_hydra=True)
+    assert cfg.scene.vibration_sim_time == cfg.scene.vibration_time == 10.0
+    assert "scene.vibration_sim_time" not in cfg.hydra.sweeper.params
+
+
 def test_a_search_continued_in_a_second_sweep_dir_reports_as_one(tmp_path):
     for sweep, scales in (("first", [1.5, 0.7]), ("second", [1.05])):
         for number, scale in enumerate(scales):
@@ -208,13 +215,13 @@ def test_a_search_continued_in_a_second_sweep_dir_reports_as_one(tmp_path):
 
 
 def test_a_two_evaluation_search_runs_and_reports(tmp_path):
-    """Tiny 1.5 g piles, one pick per PL: the machinery end to end, not a calibration.
+    """Tiny 1.5 g piles shaken 0.05 s, one pick per PL: the machinery end to end, not a calibration.
 
     The study is kept in a database, as a search continued in a later run keeps it.
     """
     sweep, storage = tmp_path / "sweep", f"sqlite:///{tmp_path / 'study.db'}"
     command = [
-        sys.executable, "-m", "pbtangle", "experiment=calibrate_staples", "trials_scale=0.05", "material.pile_mass=1.5",
+        sys.executable, "-m", "pbtangle", "experiment=calibrate_staples", "trials_scale=0.05", "material.pile_mass=1.5", "scene.vibration_sim_time=0.05",
         "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", f"hydra.sweep.dir={sweep}", f"pile_cache={tmp_path / 'piles'}",
         f"hydra.sweeper.storage={storage}",
     ]
@@ -226,5 +233,5 @@ def test_a_two_evaluation_search_runs_and_reports(tmp_path):
     for job in ("0", "1"):
         assert sorted(p.name for p in (sweep / job).glob("l*")) == ["l10", "l12", "l6", "l8"]
     assert (sweep / "optimization_results.yaml").exists()
-    study = optuna.load_study(study_name="calibrate_staples", storage=storage)
+    study = optuna.load_study(study_name="calibrate_staples_10s", storage=storage)
     assert np.allclose(sorted(trial.value for trial in study.trials), sorted(evaluations["loss"]))

@@ -81,9 +81,10 @@ def test_a_continued_calibration_search_draws_fresh_parameters(compose_config, t
         overrides = [f"experiment={preset}", f"hydra.sweeper.storage={storage}"]
         return compose_config(overrides, with_hydra=True).hydra.sweeper.sampler.seed
 
-    assert compose_config([f"experiment={preset}"], with_hydra=True).hydra.sweeper.sampler.seed == 0
+    sweeper = compose_config([f"experiment={preset}"], with_hydra=True).hydra.sweeper
+    assert sweeper.sampler.seed == 0
     assert sampler_seed() == 0
-    study = optuna.create_study(study_name=preset, storage=storage)
+    study = optuna.create_study(study_name=sweeper.study_name, storage=storage)
     for value in (3.0, 2.0, 1.0):
         study.add_trial(optuna.trial.create_trial(value=value))
     optuna.create_study(study_name="another_search", storage=storage).enqueue_trial({})

@@ -5,8 +5,12 @@
 # An Optuna TPE search over the uncertain parameters, within HARDWARE.md's ranges (EST
 # where it gives none).  Each evaluation runs all four PLs with `trials` picks each and
 # returns pbtangle.calibration.staples_fit's loss; the sweep writes
-# calibration_report/calibration.md when it ends.  Cost: 4 x trials picks (4-8 min each on
-# 60 g) per evaluation, n_jobs evaluations at a time.
+# calibration_report/calibration.md when it ends.  The pile is shaken for the rig's full
+# 10 s before every pick, not the scene's compressed 0.3 s: searched over 0.1-0.6 s, no
+# parameter set of 31 evaluations moved the peak to 10 mm (docs/calibration/second_search),
+# and the best of them peaked there once shaken for 10 s (docs/calibration/long_vibration).
+# So the duration is the rig's, not a searched value.  Cost: 4 x trials picks (6-34 core-minutes each at
+# 60 g with 10 s of shaking) per evaluation, n_jobs evaluations at a time: a cluster job.
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
 # To continue a search in a later run, keep the Optuna study in a database and give each run
 # its own sweep dir (job numbers restart at 0); the sampler's seed moves on by the study's
@@ -34,6 +38,8 @@ experiment:
 trials: ${scaled:15}     # per PL and evaluation: the s.d. is then known within ~19 %
 material:
   pile_mass: 60.0
+scene:
+  vibration_sim_time: ${scene.vibration_time}   # the rig's 10 s, simulated in full
 gripper:
   aperture: 40.0
 
@@ -46,7 +52,7 @@ hydra:
     subdir: ${hydra.job.num}   # sampled floats would make overlong directory names
   sweeper:
     direction: minimize
-    study_name: calibrate_staples
+    study_name: calibrate_staples_10s   # a new study: the search before it (docs/calibration/second_search) drew the duration
     n_trials: 30
     n_jobs: 2                  # evaluations per batch: one per core with a parallel launcher
     sampler:
@@ -58,7 +64,6 @@ hydra:
       material.wire_thickness: interval(0.45, 0.65)  # mm, HARDWARE.md "about 0.55" (0.75 x 0.55 section)
       material.restitution: interval(0.0, 0.3)       # EST
       scene.vibration_amplitude: interval(0.05, 0.3) # mm, the coin motor's shaking (EST)
-      scene.vibration_sim_time: interval(0.1, 0.6)   # s simulated standing for the rig's 10 s
       sim.contact_erp: interval(0.1, 0.4)            # contact settings (resting penetration vs bounce)
       robot.press_limit: interval(3.0, 25.0)         # N the sprung mount presses the plates down with (EST; the arm
                                                      # is commanded to "tips just touch the floor", SPEC 4.1): the
