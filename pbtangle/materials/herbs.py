@@ -537,7 +537,7 @@ class HerbMaterial:
 
     def body_links(self, strand: Strand) -> list[Link]:
         """The links of the strand's multibody in PyBullet's order: every part but the base,
-        and but the leaves when they are soft.
+        and but the leaves too when they are soft.
 
         The stem links come first in :meth:`parts`, so without the leaves they keep their
         indices (a soft leaf names its stem link by it).
