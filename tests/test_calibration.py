@@ -221,8 +221,8 @@ def test_a_two_evaluation_search_runs_and_reports(tmp_path):
     """
     sweep, storage = tmp_path / "sweep", f"sqlite:///{tmp_path / 'study.db'}"
     command = [
-        sys.executable, "-m", "pbtangle", "experiment=calibrate_staples", "trials_scale=0.05", "material.pile_mass=1.5", "scene.vibration_sim_time=0.05",
-        "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", f"hydra.sweep.dir={sweep}", f"pile_cache={tmp_path / 'piles'}",
+        sys.executable, "-m", "pbtangle", "experiment=calibrate_staples", "trials_scale=0.05", "material.pile_mass=1.5",
+        "scene.vibration_sim_time=0.05", "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=1", f"hydra.sweep.dir={sweep}", f"pile_cache={tmp_path / 'piles'}",
         f"hydra.sweeper.storage={storage}",
     ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)

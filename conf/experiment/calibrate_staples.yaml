@@ -9,8 +9,10 @@
 # 10 s before every pick, not the scene's compressed 0.3 s: searched over 0.1-0.6 s, no
 # parameter set of 31 evaluations moved the peak to 10 mm (docs/calibration/second_search),
 # and the best of them peaked there once shaken for 10 s (docs/calibration/long_vibration).
-# So the duration is the rig's, not a searched value.  Cost: 4 x trials picks (6-34 core-minutes each at
-# 60 g with 10 s of shaking) per evaluation, n_jobs evaluations at a time: a cluster job.
+# So the duration is the rig's, not a searched value.  Cost: 4 x trials picks per
+# evaluation (6-34 core-minutes each at 60 g with 10 s of shaking; about 2 core-hours an
+# evaluation at trials_scale=0.2, docs/calibration/third_search), n_jobs evaluations at a
+# time: a cluster job.
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
 # To continue a search in a later run, keep the Optuna study in a database and give each run
 # its own sweep dir (job numbers restart at 0); the sampler's seed moves on by the study's
