@@ -30,7 +30,7 @@ hydra:
     dir: runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
     dir: runs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+    subdir: ${sweep_subdir:${hydra.job.num},${hydra.job.override_dirname}}  # shortened past 255 bytes
   job:
     config:
       override_dirname:

@@ -9,6 +9,7 @@ schemas (type checking), and :func:`resolve` builds the typed objects, whose
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -290,7 +291,27 @@ def continued_seed(seed: int, storage: str | None, study_name: str) -> int:
     return seed + len(study.trials)
 
 
-RESOLVERS = {"scaled": scaled_trials, "continued_seed": continued_seed}
+NAME_MAX = 255  # bytes in one file name on Linux and macOS file systems
+DIGEST_CHARS = 12
+
+
+def sweep_subdir(number: int, overrides: str) -> str:
+    """A sweep job's directory name: its number and its overrides, as Hydra's default names it.
+
+    A sweep that fixes many parameters on the command line (a calibrated parameter set,
+    say) makes a longer name than a file system allows, and Hydra stops with "File name
+    too long".  Such a name keeps its first part and ends with a digest of the whole,
+    so that two jobs never share a directory.
+    """
+    name = f"{number}_{overrides}"
+    if len(name.encode()) <= NAME_MAX:
+        return name
+    digest = hashlib.sha1(overrides.encode()).hexdigest()[:DIGEST_CHARS]
+    head = name.encode()[: NAME_MAX - DIGEST_CHARS - 1].decode(errors="ignore")
+    return f"{head}_{digest}"
+
+
+RESOLVERS = {"scaled": scaled_trials, "continued_seed": continued_seed, "sweep_subdir": sweep_subdir}
 
 
 @dataclass

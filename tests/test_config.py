@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from hydra.errors import ConfigCompositionException
 
-from pbtangle.config import ConfigError, build, resolve
+from pbtangle.config import NAME_MAX, ConfigError, build, resolve, sweep_subdir
 from pbtangle.experiment import check_fits
 from pbtangle.sim.scene import container_for
 
@@ -89,3 +89,16 @@ def test_a_continued_calibration_search_draws_fresh_parameters(compose_config, t
         study.add_trial(optuna.trial.create_trial(value=value))
     optuna.create_study(study_name="another_search", storage=storage).enqueue_trial({})
     assert sampler_seed() == 3
+
+
+def test_a_sweep_job_s_directory_is_named_by_its_overrides():
+    assert sweep_subdir(3, "gripper.aperture=30,strategy=snp") == "3_gripper.aperture=30,strategy=snp"
+
+
+def test_overrides_longer_than_a_file_name_give_a_short_distinct_directory():
+    fixed = ",".join(f"material.parameter_{index}=0.123456789" for index in range(12))
+    names = [sweep_subdir(number, f"{fixed},robot.press_limit={press}") for number, press in enumerate((3, 15))]
+    assert all(len(name.encode()) <= NAME_MAX and name.startswith(f"{number}_material.parameter_0=")
+               for number, name in enumerate(names))
+    assert sweep_subdir(0, f"{fixed},robot.press_limit=3") == names[0]
+    assert sweep_subdir(0, f"{fixed},robot.press_limit=15") != names[0]  # the digest tells jobs apart

@@ -21,7 +21,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from pbtangle.config import register
+from pbtangle.config import NAME_MAX, register
 from pbtangle.sim.assets import resource_dir
 from pbtangle.trial import TIMING_COLUMNS
 
@@ -31,15 +31,31 @@ ONE_AT_A_TIME = ["hydra.sweeper.max_batch_size=1"]
 HAVE_RAY = importlib.util.find_spec("hydra_plugins.hydra_ray_launcher") is not None
 
 
-def hydra_config(*overrides: str):
-    """The composed ``hydra`` node for ``overrides`` (what `--cfg hydra` prints)."""
+def composed(*overrides: str):
+    """The config for ``overrides``, with its ``hydra`` node (what `--cfg all` prints)."""
     register()
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(config_dir=str(resource_dir("conf")), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides), return_hydra_config=True).hydra
+            return compose(config_name="config", overrides=list(overrides), return_hydra_config=True)
     finally:
         GlobalHydra.instance().clear()
+
+
+def hydra_config(*overrides: str):
+    """The composed ``hydra`` node for ``overrides`` (what `--cfg hydra` prints)."""
+    return composed(*overrides).hydra
+
+
+def restated_defaults() -> list[str]:
+    """Every numeric robot and gripper setting restated at its default: overrides that change no
+    trial but make a job's directory name longer than a file system allows (as a sweep from a
+    calibrated parameter set does)."""
+    config = composed()
+    overrides = [f"{group}.{key}={value}" for group in ("robot", "gripper")
+                 for key, value in config[group].items() if isinstance(value, float)]
+    assert len(",".join(overrides)) > NAME_MAX
+    return overrides
 
 
 def sweep(tmp: Path, name: str, *overrides: str) -> tuple[subprocess.CompletedProcess, Path]:
@@ -74,8 +90,9 @@ def submitit_sweep(workdir):
 
 @pytest.fixture(scope="module")
 def joblib_sweep(workdir):
-    """Both cores' launcher, with worker processes (loky), fed one job at a time."""
-    return sweep(workdir, "joblib", "hydra/launcher=local_parallel", "hydra.launcher.n_jobs=2")
+    """Both cores' launcher, with worker processes (loky), fed one job at a time; its
+    jobs' overrides are too long for a directory name."""
+    return sweep(workdir, "joblib", "hydra/launcher=local_parallel", "hydra.launcher.n_jobs=2", *restated_defaults())
 
 
 @pytest.fixture(scope="module")

@@ -51,7 +51,7 @@ hydra:
     report:
       _target_: pbtangle.calibration.CalibrationCallback
   sweep:
-    subdir: ${hydra.job.num}   # sampled floats would make overlong directory names
+    subdir: ${hydra.job.num}   # evaluation N in N/, as Optuna numbers it (its sampled floats would make unreadable names)
   sweeper:
     direction: minimize
     study_name: calibrate_staples_10s   # a new study: the search before it (docs/calibration/second_search) drew the duration
