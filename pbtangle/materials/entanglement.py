@@ -14,6 +14,8 @@ curve can be explained, or its missing peak traced, from the piles it forms.
   its top surface (the highest wire in each 4 mm cell of its footprint).
 - *Lying fraction*: staples whose U lies within 25 degrees of the horizontal; a staple
   that lies flat can be threaded only by one that stands or leans.
+- *Standing fraction*: staples standing on their legs, the legs within 25 degrees of
+  straight down; each is a column that can carry a plate tip at its leg's height.
 
 Pure numpy and scipy on a :class:`~pbtangle.materials.pile.PileSnapshot`, which holds
 each body's centre of mass and orientation as PyBullet reports them.
@@ -39,7 +41,7 @@ from pbtangle.materials.pile import PileSnapshot
 from pbtangle.materials.staples import StapleMaterial
 from pbtangle.report import RUN_FILE, ReportError, command_line, mean_sd
 
-LYING_TILT = np.radians(25.0)
+LYING_TILT = np.radians(25.0)  # also the standing staple's legs from the vertical
 SAMPLES_PER_SEGMENT = 8  # points along each spine segment for the pile's top surface
 # The top surface's cell: a third of the crown. The packing fraction's absolute value depends on it (on the
 # search's piles 2 mm cells gave 1.3 times, 6 mm 0.88 times the 4 mm value), its order across PLs did not:
@@ -56,6 +58,7 @@ class PileStructure:
     entangled_fraction: float  # staples entangled with at least one other
     packing_fraction: float
     lying_fraction: float  # staples lying: their U within LYING_TILT of the horizontal
+    standing_fraction: float  # staples on their legs: the legs within LYING_TILT of straight down
     height_mm: float  # mean height of the top surface above the lowest wire's underside
 
 
@@ -116,12 +119,14 @@ def pile_structure(material: StapleMaterial, snapshot: PileSnapshot, cell: float
     floor = points[:, 2].min() - half_wire
     cells = np.floor(points[:, :2] / cell).astype(int)
     tops = pd.Series(points[:, 2]).groupby([cells[:, 0], cells[:, 1]]).max() + half_wire - floor
+    rotations = Rotation.from_quat(snapshot.orientations)
     return PileStructure(
         staples=count,
         entanglements_per_staple=float(per_staple.mean()),
         entangled_fraction=float((per_staple > 0).mean()),
         packing_fraction=count * float(material.solid.volume) / (float(tops.sum()) * cell**2),
-        lying_fraction=float(np.mean(np.abs(Rotation.from_quat(snapshot.orientations).apply([0.0, 1.0, 0.0])[:, 2]) > np.cos(LYING_TILT))),
+        lying_fraction=float(np.mean(np.abs(rotations.apply([0.0, 1.0, 0.0])[:, 2]) > np.cos(LYING_TILT))),
+        standing_fraction=float(np.mean(rotations.apply([0.0, 0.0, 1.0])[:, 2] > np.cos(LYING_TILT))),  # legs along -z
         height_mm=float(tops.mean()) / MM,
     )
 
@@ -162,7 +167,7 @@ def measure_jobs(paths: list[Path], cache: Path | None = None) -> pd.DataFrame:
 
 def summary_table(rows: pd.DataFrame) -> pd.DataFrame:
     """Per PL: piles measured and each measure's mean ± s.d. over them."""
-    measures = ["entanglements_per_staple", "entangled_fraction", "packing_fraction", "lying_fraction", "height_mm", "staples"]
+    measures = ["entanglements_per_staple", "entangled_fraction", "packing_fraction", "lying_fraction", "standing_fraction", "height_mm", "staples"]
     grouped = rows.groupby("protrusion_length_mm")
     table = pd.DataFrame({"piles": grouped.size()})
     for name in measures:

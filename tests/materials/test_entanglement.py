@@ -76,8 +76,23 @@ def test_flat_stacked_staples_do_not_entangle_and_pack_the_same_however_high_the
     assert one.height_mm == pytest.approx(STAPLE.wire_width) and three.height_mm == pytest.approx(3 * STAPLE.wire_width)
     assert three.packing_fraction == pytest.approx(one.packing_fraction)
     assert one.lying_fraction == 1.0 and pile_structure(STAPLE, snapshot_of([([0.0, 0.0, 0.0], UPRIGHT)])).lying_fraction == 0.0
+    assert one.standing_fraction == 0.0
     # the solid over the cells the wire crosses times the height: below 1, and at least the wire's share of its cells
     assert 0.05 < one.packing_fraction < 1.0
+
+
+@pytest.mark.parametrize(
+    ("rotation", "standing"),
+    [
+        (UPRIGHT, 1.0),
+        (Rotation.from_euler("y", 20, degrees=True), 1.0),  # leaning 20 degrees, still on its legs
+        (Rotation.from_euler("y", 40, degrees=True), 0.0),  # leaning on its side
+        (Rotation.from_euler("x", 180, degrees=True), 0.0),  # on its crown, legs up
+        (FLAT, 0.0),
+    ],
+)
+def test_a_staple_stands_when_its_legs_point_down(rotation, standing):
+    assert pile_structure(STAPLE, snapshot_of([([0.0, 0.0, 0.0], rotation)])).standing_fraction == standing
 
 
 def test_the_spine_runs_inside_the_staples_collision_shape_in_pybullet():
