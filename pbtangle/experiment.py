@@ -245,6 +245,12 @@ def prepare_pile(st: Stage, run: RunConfig, material, base: PileSnapshot | None,
     return pile
 
 
+def trial_pile_path(run: RunConfig, material, trial: int, cache: Path | None) -> Path | None:
+    """Where the pile cache keeps trial ``trial``'s prepared pile (None without a cache)."""
+    seed = trial_seed(run, trial)
+    return None if cache is None else cache / f"{material.name}-{pile_key(run)}-trial-{'-'.join(map(str, seed))}.npz"
+
+
 def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, cache: Path | None) -> tuple[PileSnapshot, float]:
     """Trial ``trial``'s pile as the rig prepares it (from the cache when it exists), and the physics wall time it took.
 
@@ -253,12 +259,11 @@ def trial_pile(run: RunConfig, material, base: PileSnapshot | None, trial: int, 
     result depends on the trial's seed only (paired) or on the condition too, so the
     conditions of a paired experiment form each trial's pile once and share it.
     """
-    seed = trial_seed(run, trial)
-    path = None if cache is None else cache / f"{material.name}-{pile_key(run)}-trial-{'-'.join(map(str, seed))}.npz"
+    path = trial_pile_path(run, material, trial, cache)
     if path is not None and path.exists():
         return PileSnapshot.load(path), 0.0
     with stage(run, material.deformable) as st:
-        pile = prepare_pile(st, run, material, base, np.random.default_rng([*seed, 0]))
+        pile = prepare_pile(st, run, material, base, np.random.default_rng([*trial_seed(run, trial), 0]))
         snapshot, physics = pile.snapshot(), st.world.physics_wall
     if path is not None:
         snapshot.save(path)

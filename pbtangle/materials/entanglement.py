@@ -76,6 +76,18 @@ def spines(material: StapleMaterial, snapshot: PileSnapshot) -> np.ndarray:
     return snapshot.positions[:, None, :] + np.stack([rotation.apply(point) for point in local], axis=1)
 
 
+def spine_points(material: StapleMaterial, snapshot: PileSnapshot, samples: int = SAMPLES_PER_SEGMENT) -> np.ndarray:
+    """(N, 3 * samples, 3) m: points along every staple's spine (both legs and the crown) in the world."""
+    world = spines(material, snapshot)
+    along = np.linspace(0.0, 1.0, samples)[None, :, None]
+    return np.concatenate([world[:, [n]] + along * (world[:, [n + 1]] - world[:, [n]]) for n in range(3)], axis=1)
+
+
+def standing(snapshot: PileSnapshot) -> np.ndarray:
+    """(N,) bool: staples on their legs, the legs within LYING_TILT of straight down (along the staple's -z)."""
+    return Rotation.from_quat(snapshot.orientations).apply([0.0, 0.0, 1.0])[:, 2] > np.cos(LYING_TILT)
+
+
 def entangled_pairs(material: StapleMaterial, snapshot: PileSnapshot) -> np.ndarray:
     """(k, 2) indices of every entangled pair (i < j): a segment of one's spine through the other's U."""
     world = spines(material, snapshot)
@@ -112,27 +124,24 @@ def pile_structure(material: StapleMaterial, snapshot: PileSnapshot, cell: float
     count = len(snapshot.positions)
     pairs = entangled_pairs(material, snapshot)
     per_staple = np.bincount(pairs.ravel(), minlength=count)
-    world = spines(material, snapshot)
-    along = np.linspace(0.0, 1.0, SAMPLES_PER_SEGMENT)[None, :, None]
-    points = np.concatenate([world[:, [n]] + along * (world[:, [n + 1]] - world[:, [n]]) for n in range(3)], axis=1).reshape(-1, 3)
+    points = spine_points(material, snapshot).reshape(-1, 3)
     half_wire = material.wire_width * MM / 2
     floor = points[:, 2].min() - half_wire
     cells = np.floor(points[:, :2] / cell).astype(int)
     tops = pd.Series(points[:, 2]).groupby([cells[:, 0], cells[:, 1]]).max() + half_wire - floor
-    rotations = Rotation.from_quat(snapshot.orientations)
     return PileStructure(
         staples=count,
         entanglements_per_staple=float(per_staple.mean()),
         entangled_fraction=float((per_staple > 0).mean()),
         packing_fraction=count * float(material.solid.volume) / (float(tops.sum()) * cell**2),
-        lying_fraction=float(np.mean(np.abs(rotations.apply([0.0, 1.0, 0.0])[:, 2]) > np.cos(LYING_TILT))),
-        standing_fraction=float(np.mean(rotations.apply([0.0, 0.0, 1.0])[:, 2] > np.cos(LYING_TILT))),  # legs along -z
+        lying_fraction=float(np.mean(np.abs(Rotation.from_quat(snapshot.orientations).apply([0.0, 1.0, 0.0])[:, 2]) > np.cos(LYING_TILT))),
+        standing_fraction=float(np.mean(standing(snapshot))),
         height_mm=float(tops.mean()) / MM,
     )
 
 
-def job_piles(job: Path, cache: Path | None = None) -> tuple[StapleMaterial, str, list[tuple[str, PileSnapshot]]]:
-    """A staple job's material, pile key and the piles it met, from the pile cache its ``run.json`` names (or ``cache``)."""
+def staple_job(job: Path, cache: Path | None = None) -> tuple[RunConfig, StapleMaterial, Path]:
+    """A staple job's config as its ``run.json`` saved it, its material, and its pile cache (or ``cache``)."""
     saved = json.loads((job / RUN_FILE).read_text())["config"]
     run = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(RunConfig), saved))
     material = build(run.material)
@@ -141,6 +150,12 @@ def job_piles(job: Path, cache: Path | None = None) -> tuple[StapleMaterial, str
     folder = cache or (Path(run.pile_cache) if run.pile_cache else None)
     if folder is None:
         raise ReportError(f"{job}: the job kept no pile cache (pile_cache=null); give --piles")
+    return run, material, folder
+
+
+def job_piles(job: Path, cache: Path | None = None) -> tuple[StapleMaterial, str, list[tuple[str, PileSnapshot]]]:
+    """A staple job's material, pile key and the piles it met, from the pile cache its ``run.json`` names (or ``cache``)."""
+    run, material, folder = staple_job(job, cache)
     key = pile_key(run)
     stem = f"{material.name}-{key}"
     repacked = {tuple(int(n) for n in path.stem.split("-trial-")[1].split("-")): path for path in folder.glob(f"{stem}-trial-*.npz")}
