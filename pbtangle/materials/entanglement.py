@@ -195,21 +195,29 @@ def plus_minus(mean: float, sd: float) -> str:
     return f"{mean:.3g}" + (f" ± {sd:.2g}" if np.isfinite(sd) else "")
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pbtangle.materials.entanglement", description=__doc__.splitlines()[0])
+def staple_table_command(module: str, doc: str, rows_of, shown, noun: str, argv: list[str] | None) -> int:
+    """The CLI every pile measure shares: staple jobs in, a table printed, each {noun}'s row optionally to a CSV."""
+    parser = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
     parser.add_argument("paths", type=Path, nargs="+", help="staple jobs or sweep dirs (every run.json below them)")
     parser.add_argument("--piles", type=Path, help="the pile cache (default: the one each job's config names)")
-    parser.add_argument("--out", type=Path, help="write every pile's row to this CSV")
+    parser.add_argument("--out", type=Path, help=f"write every {noun}'s row to this CSV")
 
-    def measure(args) -> str:
-        rows = measure_jobs(args.paths, args.piles)
-        print(summary_table(rows).to_markdown(index=False))
+    def write(args) -> str:
+        rows = rows_of(args.paths, args.piles)
+        print(shown(rows))
         if args.out is None:
-            return f"{len(rows)} piles measured"
+            return f"{len(rows)} {noun}s measured"
         rows.to_csv(args.out, index=False)
-        return f"{len(rows)} piles measured, one row each in {args.out}"
+        return f"{len(rows)} {noun}s measured, one row each in {args.out}"
 
-    return command_line(parser, measure, argv)
+    return command_line(parser, write, argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    def shown(rows: pd.DataFrame) -> str:
+        return summary_table(rows).to_markdown(index=False)
+
+    return staple_table_command("pbtangle.materials.entanglement", __doc__, measure_jobs, shown, "pile", argv)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,6 @@ straight down cannot push aside.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -19,10 +18,10 @@ import pandas as pd
 
 from pbtangle.config import MM
 from pbtangle.experiment import trial_pile_path
-from pbtangle.materials.entanglement import spine_points, standing, staple_job
+from pbtangle.materials.entanglement import spine_points, staple_job, staple_table_command, standing
 from pbtangle.materials.pile import PileSnapshot
 from pbtangle.materials.staples import StapleMaterial
-from pbtangle.report import RUN_FILE, ReportError, command_line
+from pbtangle.report import RUN_FILE, ReportError
 from pbtangle.sim.robot import PlateGeometry
 from pbtangle.sim.scene import container_for
 
@@ -91,20 +90,10 @@ def measure(paths: list[Path], cache: Path | None = None) -> pd.DataFrame:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pbtangle.materials.plate_support", description=__doc__.splitlines()[0])
-    parser.add_argument("paths", type=Path, nargs="+", help="staple jobs or sweep dirs (every run.json below them)")
-    parser.add_argument("--piles", type=Path, help="the pile cache (default: the one each job's config names)")
-    parser.add_argument("--out", type=Path, help="write every plate's row to this CSV")
+    def shown(rows: pd.DataFrame) -> str:
+        return rows.assign(job=[Path(job).name for job in rows["job"]]).to_markdown(index=False, floatfmt=".2f")
 
-    def write(args) -> str:
-        rows = measure(args.paths, args.piles)
-        print(rows.assign(job=[Path(job).name for job in rows["job"]]).to_markdown(index=False, floatfmt=".2f"))
-        if args.out is None:
-            return f"{len(rows)} plates measured"
-        rows.to_csv(args.out, index=False)
-        return f"{len(rows)} plates measured, one row each in {args.out}"
-
-    return command_line(parser, write, argv)
+    return staple_table_command("pbtangle.materials.plate_support", __doc__, measure, shown, "plate", argv)
 
 
 if __name__ == "__main__":
