@@ -13,7 +13,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pbtangle.calibration import write_evaluation
 from pbtangle.config import ConfigError, register, resolve
-from pbtangle.experiment import run_trials, summary
+from pbtangle.experiment import TRIALS_FILE, run_trials, summary
 from pbtangle.suite import run_suite
 from pbtangle.sim.assets import resource_dir
 
@@ -55,7 +55,7 @@ def app(cfg: DictConfig) -> float | None:
     except ConfigError as error:
         log.error("invalid configuration: %s", error)
         sys.exit(2)
-    log.info("%s -> %s", summary(frame), output / "trials.csv")
+    log.info("%s -> %s", summary(frame), output / TRIALS_FILE)
 
 
 def main() -> None:

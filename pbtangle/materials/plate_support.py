@@ -21,12 +21,9 @@ from pbtangle.experiment import trial_pile_path
 from pbtangle.materials.entanglement import spine_points, staple_job, staple_table_command, standing
 from pbtangle.materials.pile import PileSnapshot
 from pbtangle.materials.staples import StapleMaterial
-from pbtangle.report import RUN_FILE, ReportError
+from pbtangle.report import RUN_FILE, TRIALS_FILE, ReportError
 from pbtangle.sim.robot import PlateGeometry
 from pbtangle.sim.scene import container_for
-
-TRIALS_FILE = "trials.csv"
-
 
 def plate_centres(x: float, y: float, yaw: float, aperture: float, plates: PlateGeometry) -> np.ndarray:
     """(2, 2) m: the two plates' centres in the plane, half the aperture and half a plate out along the opening (yaw, rad)."""
