@@ -39,6 +39,8 @@ def supports(
 
     A wire counts when its centreline passes within half a wire of the tip's footprint;
     heights add half the wire's wider side to the centreline (within 0.1 mm of its top).
+    The standing staples' tops are all listed, lowest first: an upright column ends at its
+    legs' height, one leaning within the standing tilt reaches higher and can give way.
     """
     along, across = np.array([np.cos(yaw), np.sin(yaw)]), np.array([-np.sin(yaw), np.cos(yaw)])
     points = spine_points(material, snapshot)
@@ -52,7 +54,7 @@ def supports(
         "staples_under": int(under.sum()),
         "standing_under": int(upright.sum()),
         "top_mm": float(tops[under].max()) if under.any() else np.nan,
-        "standing_top_mm": float(tops[upright].max()) if upright.any() else np.nan,
+        "standing_tops_mm": " ".join(f"{top:.2f}" for top in np.sort(tops[upright])),
     }
 
 

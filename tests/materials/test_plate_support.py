@@ -46,14 +46,21 @@ def test_a_staple_standing_under_the_tip_is_a_column_as_high_as_its_legs():
     snapshot = staples_at([[0.0, 0.0, STANDING_CROWN], [0.0, 0.0, FLOOR + 0.5 * STAPLE.wire_width * MM]], [ON_ITS_LEGS, LYING])
     found = supports(STAPLE, snapshot, centre, 0.0, PLATES, FLOOR)
     assert (found["staples_under"], found["standing_under"]) == (2, 1)
-    assert found["standing_top_mm"] == pytest.approx(STAPLE.protrusion_length + 0.5 * STAPLE.wire_width)
-    assert found["top_mm"] == found["standing_top_mm"]
+    assert float(found["standing_tops_mm"]) == pytest.approx(STAPLE.protrusion_length + 0.5 * STAPLE.wire_width, abs=0.01)
+    assert found["top_mm"] == pytest.approx(float(found["standing_tops_mm"]), abs=0.01)
+
+
+def test_every_standing_staple_s_top_is_listed_lowest_first():
+    leaning = Rotation.from_euler("y", 20, degrees=True)  # within the standing tilt: its crown's -x end rises 2 mm
+    snapshot = staples_at([[5 * MM, 0.0, STANDING_CROWN], [0.0, 0.0, STANDING_CROWN]], [leaning, ON_ITS_LEGS])  # that end under the tip
+    tops = [float(top) for top in supports(STAPLE, snapshot, np.zeros(2), 0.0, PLATES, FLOOR)["standing_tops_mm"].split()]
+    assert len(tops) == 2 and tops[0] == pytest.approx(STAPLE.protrusion_length + 0.5 * STAPLE.wire_width, abs=0.01) and tops[1] > tops[0] + 1
 
 
 @pytest.mark.parametrize("crown", [[0.0, 20 * MM], [10 * MM, 0.0]])  # beyond the plate's width; beyond its thickness
 def test_a_staple_beside_the_tip_is_not_under_it(crown):
     found = supports(STAPLE, staples_at([[*crown, STANDING_CROWN]], [ON_ITS_LEGS]), np.zeros(2), 0.0, PLATES, FLOOR)
-    assert found["staples_under"] == 0 and np.isnan(found["top_mm"]) and np.isnan(found["standing_top_mm"])
+    assert found["staples_under"] == 0 and np.isnan(found["top_mm"]) and found["standing_tops_mm"] == ""
 
 
 def test_the_command_reads_each_trial_s_cached_pile_and_plan(tmp_path, capsys, compose_config):
@@ -74,5 +81,5 @@ def test_the_command_reads_each_trial_s_cached_pile_and_plan(tmp_path, capsys, c
     assert "2 plates measured" in capsys.readouterr().out
     table = pd.read_csv(out)
     assert table["trial"].tolist() == [0, 0] and table["plate"].tolist() == ["first", "second"]
-    assert table["standing_under"].tolist() == [1, 0] and table["standing_top_mm"].iloc[0] == pytest.approx(10 + 0.5 * material.wire_width)
+    assert table["standing_under"].tolist() == [1, 0] and table["standing_tops_mm"].iloc[0] == pytest.approx(10 + 0.5 * material.wire_width, abs=0.01)
     assert main([str(tmp_path / "nothing")]) == 2  # no job there: one clear line, not a traceback
