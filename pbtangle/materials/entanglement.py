@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -195,8 +196,18 @@ def plus_minus(mean: float, sd: float) -> str:
     return f"{mean:.3g}" + (f" ± {sd:.2g}" if np.isfinite(sd) else "")
 
 
-def staple_table_command(module: str, doc: str, rows_of, shown, noun: str, argv: list[str] | None) -> int:
-    """The CLI every pile measure shares: staple jobs in, a table printed, each {noun}'s row optionally to a CSV."""
+def staple_table_command(
+    module: str,
+    doc: str,
+    rows_of: Callable[[list[Path], Path | None], pd.DataFrame],
+    shown: Callable[[pd.DataFrame], str],
+    noun: str,
+    argv: list[str] | None,
+) -> int:
+    """The CLI every pile measure shares: staple jobs (and a pile cache) in, ``shown(rows)`` printed, the rows optionally to a CSV.
+
+    ``noun`` names what one row measures ("pile", "plate") in the help and the closing line.
+    """
     parser = argparse.ArgumentParser(prog=f"python -m {module}", description=doc.splitlines()[0])
     parser.add_argument("paths", type=Path, nargs="+", help="staple jobs or sweep dirs (every run.json below them)")
     parser.add_argument("--piles", type=Path, help="the pile cache (default: the one each job's config names)")

@@ -25,6 +25,7 @@ from pbtangle.report import RUN_FILE, TRIALS_FILE, ReportError
 from pbtangle.sim.robot import PlateGeometry
 from pbtangle.sim.scene import container_for
 
+
 def plate_centres(x: float, y: float, yaw: float, aperture: float, plates: PlateGeometry) -> np.ndarray:
     """(2, 2) m: the two plates' centres in the plane, half the aperture and half a plate out along the opening (yaw, rad)."""
     along = np.array([np.cos(yaw), np.sin(yaw)])
