@@ -12,7 +12,8 @@
 # So the duration is the rig's, not a searched value.  Cost: 4 x trials picks per
 # evaluation (6-34 core-minutes each at 60 g with 10 s of shaking; about 2 core-hours an
 # evaluation at trials_scale=0.2, docs/calibration/third_search), n_jobs evaluations at a
-# time: a cluster job.
+# time: a cluster job (hydra/launcher=slurm with hydra.launcher.timeout_min of 20 min a pick,
+# conf/hydra/launcher/slurm.yaml).
 #   python -m pbtangle experiment=calibrate_staples [trials_scale=0.5] [hydra.sweeper.n_trials=40]
 # To continue a search in a later run, keep the Optuna study in a database and give each run
 # its own sweep dir (job numbers restart at 0); the sampler's seed moves on by the study's

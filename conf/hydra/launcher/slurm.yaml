@@ -16,7 +16,10 @@ mem_gb: 2
 # Minutes per job: the pile's pour plus all `trials` picks. A 60 g staple trial takes
 # 1-5 min on one core (median 2.3), and a 30 g plastic-herb trial 2.3-2.4 h (its pile 11-13 min,
 # its pick 95-124 min; README "Cost today"), so 60 fits a dozen staple trials; for herbs give
-# each trial 150 min, e.g. trials=5 -> hydra.launcher.timeout_min=750.
+# each trial 150 min, e.g. trials=5 -> hydra.launcher.timeout_min=750. With the rig's 10 s of
+# shaking before every pick (experiment=calibrate_staples) a 60 g staple trial takes 6-17 min
+# (docs/calibration/third_search), and one evaluation runs 4 x trials of them in one job: give it
+# 20 min a pick, e.g. trials_scale=0.2 (12 picks) -> hydra.launcher.timeout_min=240.
 timeout_min: 60
 # Jobs of the array running at once.
 array_parallelism: 64
