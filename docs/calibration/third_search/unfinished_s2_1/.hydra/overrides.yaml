@@ -1,9 +1,0 @@
-- material.friction=0.44144857562763734
-- material.plate_friction=0.31544016099024896
-- material.wire_thickness=0.5381619687301273
-- material.restitution=0.008962863263570086
-- scene.vibration_amplitude=0.16420830609867776
-- sim.contact_erp=0.2947432142844283
-- robot.press_limit=9.126720218255457
-- experiment=calibrate_staples
-- trials_scale=0.2
