@@ -108,8 +108,9 @@ def test_a_stem_pinched_under_a_plate_tip_is_not_thrown_from_the_grip(compose_co
     squeezed stem shot out at 17 m/s (10.5 m/s at the reading, 2.9 mm into a plate, two
     strands off the area); at 300 (conf/sim/herbs.yaml) the pick was valid.  With the spin
     inertia, trial 2's tips no longer stop on a stem, and trial 6's pick is valid at 300
-    (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm): whether 300 are still
-    needed has not been measured beyond these eight piles, all valid at either setting.
+    (0.031 mm of overlap, one stem lifted) and at 100 too (0.033 mm).  Why 300 stay: at 100,
+    picks whose tips stop on strands change (docs/herb_physics.md, "The grip's solver
+    iterations, again").
     The pile is formed at the 50 solver iterations the scene was found with (herbs' piles
     now form at 150), and with the links' own inertia across them (``material.bend_inertia=1``;
     at the default the stems land otherwise and the tips reach the area); the pick runs
