@@ -13,7 +13,7 @@
 # were valid (0.05 and 0.42 mm); a grip step costs about 2.5 times as much (docs/herb_physics.md).
 # Measured again with the stabilisers (spin and bend inertia): at 100 the picks were the same
 # where the tips reached the area (3 g piles, 2.1 x faster), not where they stopped on strands
-# (6 g piles: 5 of 8 lifted other strands), as they do in every 30 g pick; so 300 stays until
+# (6 g piles: 5 of 8 lifted other strands), as they do in every 30 g pick measured; so 300 stays until
 # paired 30 g picks show 100 changes nothing on average (docs/herb_physics.md, "again").
 # A fresh 30 g pile formed at the default 50 solver iterations settled (every strand below
 # settle_speed when the pick began) 3 times in 7 (seeds 300, 400, 500: 4.2, 178 and 25 mm/s,
