@@ -269,15 +269,20 @@ def scaled_trials(count: int, *, _root_: DictConfig) -> int:
 
 
 SQLITE = "sqlite:///"
+STUDY_SEED_SPAN = 1_000_000  # name offsets far apart next to a study's length
 
 
 def continued_seed(seed: int, storage: str | None, study_name: str) -> int:
-    """An Optuna sampler's seed: ``seed`` plus the evaluations the stored study already holds.
+    """An Optuna sampler's seed: ``seed``, offset by the study's name and by the evaluations it holds.
 
     TPE seeds its start-up draws afresh in every run, so a search continued from a
-    database with the preset's seed would repeat its first run's parameters.  Offsetting
-    by the study's length draws fresh ones, and stays reproducible from the database.
+    database with the preset's seed would repeat its first run's parameters; offsetting
+    by the study's length draws fresh ones.  Two studies of the same length would still
+    draw the same values for the parameters they share (the 10 s staple search replayed
+    three of the earlier search's draws), so the name offsets it too.  Reproducible from
+    the name and the database.
     """
+    seed += int(hashlib.sha256(study_name.encode()).hexdigest(), 16) % STUDY_SEED_SPAN
     if not storage:
         return seed
     import optuna  # only calibration searches need it

@@ -70,25 +70,29 @@ def test_a_descent_at_the_pile_s_step_with_resting_items_is_refused_naming_the_f
 
 @pytest.mark.parametrize("preset", ["calibrate_staples", "calibrate_herbs"])
 def test_a_continued_calibration_search_draws_fresh_parameters(compose_config, tmp_path, preset):
-    """The sampler's seed is the preset's 0 for a new study and moves on by the study's length,
-    so a continued search does not re-run its first run's start-up draws.  The database's
-    folder need not exist (runs/ on a fresh clone)."""
+    """The sampler's seed moves on by the study's length, so a continued search does not
+    re-run its first run's start-up draws, and differs between studies of the same length,
+    so a new study does not replay an old one's.  The database's folder need not exist
+    (runs/ on a fresh clone)."""
     import optuna
 
     storage = f"sqlite:///{tmp_path / 'runs' / 'study.db'}"
 
-    def sampler_seed():
-        overrides = [f"experiment={preset}", f"hydra.sweeper.storage={storage}"]
+    def sampler_seed(*overrides):
+        overrides = [f"experiment={preset}", f"hydra.sweeper.storage={storage}", *overrides]
         return compose_config(overrides, with_hydra=True).hydra.sweeper.sampler.seed
 
     sweeper = compose_config([f"experiment={preset}"], with_hydra=True).hydra.sweeper
-    assert sweeper.sampler.seed == 0
-    assert sampler_seed() == 0
+    new_study_seed = sampler_seed()
+    assert new_study_seed == sweeper.sampler.seed  # in memory, as a new study in a database
     study = optuna.create_study(study_name=sweeper.study_name, storage=storage)
     for value in (3.0, 2.0, 1.0):
         study.add_trial(optuna.trial.create_trial(value=value))
-    optuna.create_study(study_name="another_search", storage=storage).enqueue_trial({})
-    assert sampler_seed() == 3
+    another = optuna.create_study(study_name="another_search", storage=storage)
+    for value in (3.0, 2.0, 1.0):
+        another.add_trial(optuna.trial.create_trial(value=value))
+    assert sampler_seed() == new_study_seed + 3
+    assert sampler_seed("hydra.sweeper.study_name=another_search") != new_study_seed + 3
 
 
 def test_a_sweep_job_s_directory_is_named_by_its_overrides():

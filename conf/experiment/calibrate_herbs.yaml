@@ -48,7 +48,7 @@ hydra:
     n_trials: 30
     n_jobs: 2
     sampler:
-      # 0 for a new study; a continued one adds the evaluations it holds (fresh draws)
+      # 0 plus an offset from the study's name, plus the evaluations it holds (fresh draws)
       seed: ${continued_seed:0,${hydra.sweeper.storage},${hydra.sweeper.study_name}}
     params:
       material.friction: interval(0.2, 0.6)              # plastic on plastic, HARDWARE.md 0.2-0.6

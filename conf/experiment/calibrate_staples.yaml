@@ -59,7 +59,7 @@ hydra:
     n_trials: 30
     n_jobs: 2                  # evaluations per batch: one per core with a parallel launcher
     sampler:
-      # 0 for a new study; a continued one adds the evaluations it holds (fresh draws)
+      # 0 plus an offset from the study's name, plus the evaluations it holds (fresh draws)
       seed: ${continued_seed:0,${hydra.sweeper.storage},${hydra.sweeper.study_name}}
     params:
       material.friction: interval(0.4, 0.6)          # steel on steel, HARDWARE.md μk 0.4-0.6
