@@ -269,7 +269,7 @@ def scaled_trials(count: int, *, _root_: DictConfig) -> int:
 
 
 SQLITE = "sqlite:///"
-STUDY_SEED_SPAN = 1_000_000  # name offsets far apart next to a study's length
+STUDY_SEED_SPAN = 1_000_000  # names' offsets; wide, so two studies' seeds rarely come within a study's length
 
 
 def continued_seed(seed: int, storage: str | None, study_name: str) -> int:

@@ -85,12 +85,10 @@ def test_a_continued_calibration_search_draws_fresh_parameters(compose_config, t
     sweeper = compose_config([f"experiment={preset}"], with_hydra=True).hydra.sweeper
     new_study_seed = sampler_seed()
     assert new_study_seed == sweeper.sampler.seed  # in memory, as a new study in a database
-    study = optuna.create_study(study_name=sweeper.study_name, storage=storage)
-    for value in (3.0, 2.0, 1.0):
-        study.add_trial(optuna.trial.create_trial(value=value))
-    another = optuna.create_study(study_name="another_search", storage=storage)
-    for value in (3.0, 2.0, 1.0):
-        another.add_trial(optuna.trial.create_trial(value=value))
+    for study_name in (sweeper.study_name, "another_search"):
+        study = optuna.create_study(study_name=study_name, storage=storage)
+        for value in (3.0, 2.0, 1.0):
+            study.add_trial(optuna.trial.create_trial(value=value))
     assert sampler_seed() == new_study_seed + 3
     assert sampler_seed("hydra.sweeper.study_name=another_search") != new_study_seed + 3
 
